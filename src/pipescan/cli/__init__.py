@@ -1,0 +1,64 @@
+"""The ``pipescan`` command line.
+
+One module per group of sub-commands; each exposes ``register(subparsers)``, which adds its
+sub-commands and sets ``func`` (a callable ``args -> exit code``) on each. To add a command,
+add a module here and list it in ``_COMMAND_MODULES``.
+
+Exit codes: 0 success (a plan that passes every check), 1 a plan computed but violating a
+check, 2 bad input (one line on stderr, no traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from pipescan.errors import PipescanError
+
+__all__ = ["main", "build_parser"]
+
+_COMMAND_MODULES = (
+    "pipescan.cli.kinematics",  # fk, ik
+    "pipescan.cli.paper",  # paper
+    "pipescan.cli.plan",  # plan, example-config
+    "pipescan.cli.urdf",  # urdf
+)
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, exit 2, as for any bad input
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every sub-command registered."""
+    from pipescan import __version__
+
+    parser = _Parser(
+        prog="pipescan",
+        description="Plan ultrasonic scans of pipe welds for a 4-DoF RRPR manipulator.",
+    )
+    parser.add_argument("--version", action="version", version=f"pipescan {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name in _COMMAND_MODULES:
+        importlib.import_module(name).register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the process exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help(sys.stderr)
+        return 2
+    try:
+        return int(args.func(args))
+    except PipescanError as exc:
+        print(f"pipescan: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("pipescan: interrupted", file=sys.stderr)
+        return 130
