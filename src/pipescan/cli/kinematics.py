@@ -1,9 +1,199 @@
-"""`pipescan` sub-commands: kinematics (being built)."""
+"""`pipescan` sub-commands ``fk`` and ``ik``: the geometric models on one pose.
+
+``pipescan fk Q1 Q2 Q3 Q4`` prints the pose of a configuration ``theta1 [rad], theta2 [rad],
+d3 [m], theta4 [rad]``; ``pipescan ik X Y Z PHI`` prints the configuration of a pose
+``X, Y, Z [m], phi [rad]`` on one branch (``--branch SV SD``, default ``1 1``) or on all four
+(``--all``). Revolute angles of ``ik`` are the ``2 pi``-equivalents nearest the home
+configuration. Both print the singularity margins and whether the joint limits hold;
+``--json`` prints the same as one JSON object. Bad input: one line on stderr, exit 2.
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
+import math
+from typing import Any
+
+import numpy as np
+
+from pipescan.errors import InputError
+
+__all__ = ["register"]
+
+_JOINT_UNITS = ("rad", "rad", "m", "rad")
+_TASK_UNITS = ("m", "m", "m", "rad")
+
+
+def _manipulator(config: str | None) -> Any:
+    """The manipulator of ``config`` (None = the built-in default)."""
+    from pipescan.manipulator import Manipulator
+
+    if config is None:
+        return Manipulator.default()
+    try:
+        from pipescan.config import load_config
+    except ImportError:
+        raise InputError(f"--config: {config!r} cannot be read: no config support") from None
+    return load_config(config).manipulator
+
+
+def _finite(name: str, value: float) -> float:
+    if not math.isfinite(value):
+        raise InputError(f"{name} = {value!r}: must be finite")
+    return value
+
+
+def _fmt(value: float, unit: str) -> str:
+    value = float(value) + 0.0  # no "-0.000"
+    if unit == "rad":
+        return f"{value: .9f} rad ({math.degrees(value): .4f} deg)"
+    return f"{value: .9f} m"
+
+
+def _limit_report(manipulator: Any, q: np.ndarray) -> list[str]:
+    """Names of the joints outside their position range."""
+    from pipescan.manipulator import JOINT_NAMES
+
+    lim = manipulator.limits
+    return [
+        f"{name} = {q[j]:.6g} outside [{lim.position_min[j]:g}, {lim.position_max[j]:g}]"
+        for j, name in enumerate(JOINT_NAMES)
+        if not lim.position_min[j] <= q[j] <= lim.position_max[j]
+    ]
+
+
+def _describe(manipulator: Any, q: np.ndarray) -> dict[str, Any]:
+    """Everything the commands report about one configuration (JSON-ready)."""
+    from pipescan.manipulator import JOINT_NAMES, TASK_NAMES
+    from pipescan.singularity import classify, joint_margins
+
+    x = manipulator.forward(q)
+    d3m, rhom = joint_margins(manipulator.design, q)
+    kind = classify(manipulator.design, q)
+    outside = _limit_report(manipulator, q)
+    return {
+        "q": {name: float(v) for name, v in zip(JOINT_NAMES, q, strict=True)},
+        "x": {name: float(v) for name, v in zip(TASK_NAMES, x, strict=True)},
+        "transducer_axis": [float(v) for v in manipulator.transducer_axis(q)],
+        "singularity": kind.name.lower(),
+        "d3_margin_m": float(d3m),
+        "rho_margin_m": float(rhom),
+        "within_limits": not outside,
+        "limit_violations": outside,
+    }
+
+
+def _print_configuration(info: dict[str, Any], indent: str = "  ") -> None:
+    for (name, value), unit in zip(info["q"].items(), _JOINT_UNITS, strict=True):
+        print(f"{indent}{name:<7}= {_fmt(value, unit)}")
+
+
+def _print_pose(info: dict[str, Any], indent: str = "  ") -> None:
+    for (name, value), unit in zip(info["x"].items(), _TASK_UNITS, strict=True):
+        print(f"{indent}{name:<7}= {_fmt(value, unit)}")
+
+
+def _print_status(info: dict[str, Any], indent: str = "  ") -> None:
+    print(
+        f"{indent}singularity: {info['singularity']} "
+        f"(|d3| = {info['d3_margin_m']:.6g} m, |rho| = {info['rho_margin_m']:.6g} m)"
+    )
+    if info["within_limits"]:
+        print(f"{indent}joint limits: within")
+    else:
+        print(f"{indent}joint limits: outside ({'; '.join(info['limit_violations'])})")
+
+
+def _run_fk(args: argparse.Namespace) -> int:
+    manipulator = _manipulator(args.config)
+    q = np.array([_finite(n, v) for n, v in zip(("Q1", "Q2", "Q3", "Q4"), args.q, strict=True)])
+    info = _describe(manipulator, q)
+    if args.json:
+        print(json.dumps({"command": "fk", **info}, indent=2))
+        return 0
+    print("configuration q:")
+    _print_configuration(info)
+    print("pose x (transducer point in F0, pitch in the arm plane):")
+    _print_pose(info)
+    ax = info["transducer_axis"]
+    print("  x_e    = [" + ", ".join(f"{v + 0.0: .6f}" for v in ax) + "] (transducer axis)")
+    _print_status(info)
+    return 0
+
+
+def _run_ik(args: argparse.Namespace) -> int:
+    from pipescan.manipulator import BRANCHES, DEFAULT_HOME
+
+    manipulator = _manipulator(args.config)
+    x = np.array([_finite(n, v) for n, v in zip(("X", "Y", "Z", "PHI"), args.x, strict=True)])
+    if args.branch is not None and args.all:
+        raise InputError("--branch and --all: give one of them, not both")
+    if args.all:
+        branches = list(BRANCHES)
+        qs = manipulator.inverse_all(x, near=DEFAULT_HOME)
+    else:
+        branch = tuple(args.branch) if args.branch is not None else (1, 1)
+        qs = manipulator.inverse(x, branch=branch, near=DEFAULT_HOME)[None, :]
+        branches = [branch]
+    solutions = [
+        {"branch": list(b), **_describe(manipulator, q)} for b, q in zip(branches, qs, strict=True)
+    ]
+    if args.json:
+        pose = dict(zip(("X", "Y", "Z", "phi"), (float(v) for v in x), strict=True))
+        print(json.dumps({"command": "ik", "x": pose, "solutions": solutions}, indent=2))
+        return 0
+    print("pose x:")
+    _print_pose({"x": dict(zip(("X", "Y", "Z", "phi"), x, strict=True))})
+    print("revolute angles: the 2 pi-equivalents nearest home (0, pi, -, 0)")
+    for sol in solutions:
+        sv, sd = sol["branch"]
+        real = "  (the real manipulator)" if (sv, sd) == (1, 1) else ""
+        print(f"branch (sV, sd) = ({sv:+d}, {sd:+d}){real}:")
+        _print_configuration(sol)
+        _print_status(sol)
+    return 0
+
+
+def _sign(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not +1 or -1") from None
+    if value not in (1, -1):
+        raise argparse.ArgumentTypeError(f"{text!r} is not +1 or -1")
+    return value
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add this module's sub-commands to `sub`."""
+    """Add the ``fk`` and ``ik`` sub-commands to ``sub``."""
+    fk = sub.add_parser(
+        "fk",
+        help="direct geometric model: pose of a joint configuration",
+        description=(
+            "Print the pose X, Y, Z [m], phi [rad] of the configuration theta1 [rad], "
+            "theta2 [rad], d3 [m], theta4 [rad], with its singularity margins."
+        ),
+    )
+    fk.add_argument("q", nargs=4, type=float, metavar=("Q1", "Q2", "Q3", "Q4"))
+    fk.add_argument("--json", action="store_true", help="print one JSON object")
+    fk.add_argument("--config", metavar="CONFIG", help="take the manipulator from a config")
+    fk.set_defaults(func=_run_fk)
+
+    ik = sub.add_parser(
+        "ik",
+        help="inverse geometric model: joint configuration of a pose",
+        description=(
+            "Print the configuration theta1, theta2 [rad], d3 [m], theta4 [rad] of the pose "
+            "X, Y, Z [m], phi [rad] on branch (sV, sd) (default 1 1, the real manipulator) or "
+            "on all four; revolute angles nearest the home configuration."
+        ),
+    )
+    ik.add_argument("x", nargs=4, type=float, metavar=("X", "Y", "Z", "PHI"))
+    ik.add_argument("--all", action="store_true", help="all four branches")
+    ik.add_argument(
+        "--branch", nargs=2, type=_sign, metavar=("SV", "SD"), help="branch signs, each +1 or -1"
+    )
+    ik.add_argument("--json", action="store_true", help="print one JSON object")
+    ik.add_argument("--config", metavar="CONFIG", help="take the manipulator from a config")
+    ik.set_defaults(func=_run_ik)
