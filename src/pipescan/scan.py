@@ -1,0 +1,390 @@
+"""Scan patterns: a weld and a :class:`ScanSpec` become an ordered tuple of path segments.
+
+* ``SIMPLE`` (phased-array probe): one ``PATH`` segment, the offset curve at ``v = c`` over the
+  span from ``start_angle``.
+* ``MEANDER`` (single-element probe): feet spaced ``d`` along the weld centreline (by the chosen
+  arc-length method and spacing mode), a ``SWEEP`` at each foot -- out from ``c`` to ``c + L`` for
+  even sweeps, back from ``c + L`` to ``c`` for odd ones -- joined by ``INDEX`` moves along the
+  offset curve at ``v = c + L`` (after an outward sweep) or ``v = c`` (after a return sweep), so
+  the path is continuous: out, index, back, index, out, ...
+
+On a full turn of a closed weld the feet do not repeat the first one: with ``FIXED`` spacing
+the last gap (the shorter closing gap) is not indexed across and the scan ends at the last
+foot; with ``EVEN`` spacing every gap is ``d'`` and the scan likewise ends at the last foot,
+one gap short of the first.
+
+Each :class:`~pipescan.segments.PathSegment` carries its exact ``length``, its ``surface`` and
+its weld ``coordinates``: for a sweep ``u`` is the arc length along the weld from the first
+foot to its foot and ``v`` the distance along the sweep curve from the weld; for index moves and
+the simple path ``u`` follows the current weld parameter and ``v`` is constant.
+
+References
+----------
+``spec/WELDS.md`` (scan vocabulary, patterns); paper section 3.1 (spacing of the feet).
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from pipescan.arclength import (
+    ArcLengthMethod,
+    Spacing,
+    SpacingMode,
+    arc_length,
+    spacing_parameters,
+)
+from pipescan.curves import CircleArc, Curve, Line, Reversed, TorusCircle
+from pipescan.errors import ConfigError, InputError
+from pipescan.segments import PathSegment, SegmentKind
+from pipescan.welds import AxialLine, Side, Weld
+
+__all__ = ["Pattern", "Side", "ScanSpec", "ScanPath", "build_scan", "segment_length"]
+
+
+class Pattern(enum.Enum):
+    """Scan pattern (the config's ``scan.pattern`` words)."""
+
+    SIMPLE = "simple"
+    MEANDER = "meander"
+
+
+def _enum(key: str, cls: type[enum.Enum], value: object) -> enum.Enum:
+    if isinstance(value, cls):
+        return value
+    try:
+        return cls(value)
+    except ValueError:
+        valid = ", ".join(repr(m.value) for m in cls)
+        raise ConfigError(key, f"must be one of {valid}, got {value!r}") from None
+
+
+def _number(key: str, value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise ConfigError(key, f"must be a number, got {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ConfigError(key, f"must be finite, got {value!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class ScanSpec:
+    """What to scan: pattern, side, offsets and spacing of a scan (the config's ``[scan]``).
+
+    Parameters
+    ----------
+    pattern : Pattern
+        ``SIMPLE`` or ``MEANDER`` (default).
+    side : Side or None
+        The side of the weld; ``None`` takes the weld's first side (``run``, ``above``, ``ccw``,
+        ``pipe``). Checked against the weld by :func:`build_scan`.
+    offset : float [m]
+        Probe offset ``c >= 0``: distance along the sweep curve from the weld to the path.
+    sweep_length : float [m]
+        Sweep length ``L > 0`` (meander only).
+    spacing : float [m]
+        Sweep spacing ``d > 0`` along the weld centreline (meander only).
+    resolution : float [m]
+        Step ``N > 0`` of the paper's arc-length algorithm; with ``TAYLOR``, ``N <= d``.
+    start_angle : float or None
+        Weld parameter ``phi_start`` of the first foot: an azimuth [rad] for the closed welds, a
+        height ``Z`` [m] on the seam for the longitudinal weld. ``None``: 0, or ``z_start``.
+    span : float or None
+        How much weld parameter to scan: ``0 < span <= 2 pi`` [rad] for the closed welds, ``<=``
+        the seam left after the start [m] for the longitudinal weld. ``None``: a full turn, or
+        the rest of the seam.
+    spacing_mode : SpacingMode
+        ``FIXED`` (default) or ``EVEN``.
+    method : ArcLengthMethod
+        ``EXACT`` (default), ``TAYLOR`` or ``EQUIDISTANT``.
+
+    Raises
+    ------
+    ConfigError
+        Naming the ``scan.*`` key, the value and the rule.
+    """
+
+    pattern: Pattern = Pattern.MEANDER
+    side: Side | None = None
+    offset: float = 0.01
+    sweep_length: float = 0.05
+    spacing: float = 0.03
+    resolution: float = 0.006
+    start_angle: float | None = None
+    span: float | None = None
+    spacing_mode: SpacingMode = SpacingMode.FIXED
+    method: ArcLengthMethod = ArcLengthMethod.EXACT
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        set_(self, "pattern", _enum("scan.pattern", Pattern, self.pattern))
+        if self.side is not None:
+            set_(self, "side", _enum("scan.side", Side, self.side))
+        set_(self, "spacing_mode", _enum("scan.spacing_mode", SpacingMode, self.spacing_mode))
+        set_(self, "method", _enum("scan.arc_length_method", ArcLengthMethod, self.method))
+        c = _number("scan.offset", self.offset)
+        if c < 0.0:
+            raise ConfigError("scan.offset", f"must be >= 0 m, got {c!r}")
+        length = _number("scan.sweep_length", self.sweep_length)
+        if length <= 0.0:
+            raise ConfigError("scan.sweep_length", f"must be > 0 m, got {length!r}")
+        d = _number("scan.spacing", self.spacing)
+        if d <= 0.0:
+            raise ConfigError("scan.spacing", f"must be > 0 m, got {d!r}")
+        n = _number("scan.resolution", self.resolution)
+        if n <= 0.0:
+            raise ConfigError("scan.resolution", f"must be > 0 m, got {n!r}")
+        if self.method is ArcLengthMethod.TAYLOR and n > d:
+            raise ConfigError(
+                "scan.resolution",
+                f"N = {n!r} m must not exceed scan.spacing d = {d!r} m with the taylor method",
+            )
+        set_(self, "offset", c)
+        set_(self, "sweep_length", length)
+        set_(self, "spacing", d)
+        set_(self, "resolution", n)
+        if self.start_angle is not None:
+            set_(self, "start_angle", _number("scan.start_angle", self.start_angle))
+        if self.span is not None:
+            span = _number("scan.span", self.span)
+            if span <= 0.0:
+                raise ConfigError("scan.span", f"must be > 0, got {span!r}")
+            set_(self, "span", span)
+
+
+@dataclass(frozen=True)
+class ScanPath:
+    """The scan path of a weld: ordered segments, meeting end to start.
+
+    Attributes
+    ----------
+    segments : tuple of PathSegment
+        In time order; consecutive ones meet end to start to 1e-9 m.
+    spacing : Spacing or None
+        How the feet were spaced (``None`` for a simple scan).
+    weld : Weld
+    spec : ScanSpec
+    side : Side
+        The side actually scanned.
+    feet : ndarray, shape (m,)
+        Weld parameters of the sweep feet (read-only; empty for a simple scan).
+    """
+
+    segments: tuple[PathSegment, ...]
+    spacing: Spacing | None
+    weld: Weld
+    spec: ScanSpec
+    side: Side
+    feet: NDArray[np.float64]
+
+    @property
+    def length(self) -> float:
+        """Total path length [m]."""
+        return float(sum(seg.length for seg in self.segments))
+
+    @property
+    def start_point(self) -> NDArray[np.float64]:
+        """First point of the path, shape (3,) [m]."""
+        seg = self.segments[0]
+        return seg.curve.point(seg.curve.interval[0])
+
+    @property
+    def end_point(self) -> NDArray[np.float64]:
+        """Last point of the path, shape (3,) [m]."""
+        seg = self.segments[-1]
+        return seg.curve.point(seg.curve.interval[1])
+
+
+# --------------------------------------------------------------------------------------------
+# Weld coordinates of the segments
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _SweepCoordinates:
+    """``u`` fixed (the foot's weld arc length), ``v`` from the sweep's offset map."""
+
+    u: float
+    offset: Callable[[ArrayLike], NDArray[np.float64]]
+
+    def __call__(self, param: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        p = np.asarray(param, dtype=float)
+        return np.full(p.shape, self.u), np.asarray(self.offset(p), dtype=float)
+
+
+@dataclass(frozen=True)
+class _AlongCoordinates:
+    """``u`` = weld arc length from the first foot to the current weld parameter, ``v`` fixed."""
+
+    weld: Weld
+    first: float
+    v: float
+
+    def __call__(self, param: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        p = np.asarray(param, dtype=float)
+        return np.asarray(self.weld.weld_arc_length(self.first, p), dtype=float), np.full(
+            p.shape, self.v
+        )
+
+
+def segment_length(curve: Curve) -> float:
+    """Exact arc length of a curve over its interval [m] (closed forms where there are some)."""
+    a, b = curve.interval
+    if isinstance(curve, Reversed):
+        return segment_length(curve.curve)
+    if isinstance(curve, Line | AxialLine):
+        return float(curve.length)
+    if isinstance(curve, CircleArc):
+        return float(curve.radius * (b - a))
+    if isinstance(curve, TorusCircle):
+        return float(curve.radius * (b - a))
+    return float(arc_length(curve, a, b, rtol=1e-13))
+
+
+# --------------------------------------------------------------------------------------------
+# The patterns
+# --------------------------------------------------------------------------------------------
+
+
+def _resolve(weld: Weld, spec: ScanSpec) -> tuple[Side, float, float, bool]:
+    """Side, start, span and whether the span is a full closed turn; ConfigError if invalid."""
+    side = spec.side if spec.side is not None else weld.sides[0]
+    side = weld.check_side(side)
+    start = spec.start_angle if spec.start_angle is not None else weld.default_start
+    weld.check_start(start)
+    max_span = weld.max_span(start)
+    unit = "rad" if weld.closed else "m"
+    if spec.span is None:
+        span = max_span
+    else:
+        span = spec.span
+        if span > max_span * (1.0 + 1e-12):
+            what = "one turn" if weld.closed else "the seam left after the start"
+            raise ConfigError(
+                "scan.span", f"must be <= {what} ({max_span:.12g} {unit}), got {span!r} {unit}"
+            )
+        span = min(span, max_span)
+    full_turn = weld.closed and abs(span - max_span) <= 1e-12 * max_span
+    return side, float(start), float(span), bool(full_turn)
+
+
+def _simple(weld: Weld, spec: ScanSpec, side: Side, start: float, span: float) -> ScanPath:
+    c = spec.offset
+    weld.check_extent(side, c, start, start + span, "scan.offset")
+    curve = weld.offset_curve(side, c, start, start + span)
+    segment = PathSegment(
+        kind=SegmentKind.PATH,
+        curve=curve,
+        length=segment_length(curve),
+        surface=weld.surface(side),
+        coordinates=_AlongCoordinates(weld, start, c),
+        index=0,
+    )
+    feet = np.zeros(0)
+    feet.setflags(write=False)
+    return ScanPath((segment,), None, weld, spec, side, feet)
+
+
+def _meander(
+    weld: Weld, spec: ScanSpec, side: Side, start: float, span: float, full_turn: bool
+) -> ScanPath:
+    c, length = spec.offset, spec.sweep_length
+    far = c + length
+    weld.check_extent(side, c, start, start + span, "scan.offset")
+    weld.check_extent(side, far, start, start + span, "scan.sweep_length")
+    try:
+        spacing = spacing_parameters(
+            weld.centreline,
+            spec.spacing,
+            u_start=start,
+            span=span,
+            mode=spec.spacing_mode,
+            method=spec.method,
+            resolution=spec.resolution if spec.method is ArcLengthMethod.TAYLOR else None,
+        )
+    except ConfigError:
+        raise
+    except InputError as exc:
+        raise ConfigError("scan.spacing", str(exc)) from None
+    feet = np.array(spacing.params, dtype=float)
+    if weld.closed and full_turn and feet.size > 1:
+        # Never sweep the first foot twice (a foot one period on, within rounding).
+        period = 2.0 * math.pi
+        keep = feet < feet[0] + period - 1e-9
+        feet = feet[keep]
+    # Approximate methods may step a hair past an open weld's end; keep the feet on the weld.
+    if not weld.closed:
+        a, b = weld.centreline.interval
+        feet = np.clip(feet, a, b)
+    u_feet = np.asarray(weld.weld_arc_length(float(feet[0]), feet), dtype=float)
+    surface = weld.surface(side)
+    segments: list[PathSegment] = []
+    for k, foot in enumerate(feet):
+        if k > 0:
+            v_idx = far if k % 2 == 1 else c
+            curve = weld.offset_curve(side, v_idx, float(feet[k - 1]), float(foot))
+            segments.append(
+                PathSegment(
+                    kind=SegmentKind.INDEX,
+                    curve=curve,
+                    length=segment_length(curve),
+                    surface=surface,
+                    coordinates=_AlongCoordinates(weld, float(feet[0]), v_idx),
+                    index=k,
+                )
+            )
+        v0, v1 = (c, far) if k % 2 == 0 else (far, c)
+        sweep = weld.sweep(side, float(foot), v0, v1)
+        segments.append(
+            PathSegment(
+                kind=SegmentKind.SWEEP,
+                curve=sweep.curve,
+                length=length,
+                surface=surface,
+                coordinates=_SweepCoordinates(float(u_feet[k]), sweep.offset),
+                index=k,
+            )
+        )
+    feet.setflags(write=False)
+    return ScanPath(tuple(segments), spacing, weld, spec, side, feet)
+
+
+def build_scan(weld: Weld, spec: ScanSpec) -> ScanPath:
+    """The scan path of ``spec`` on ``weld``.
+
+    Parameters
+    ----------
+    weld : Weld
+        One of :class:`~pipescan.welds.CircumferentialWeld`, ``LongitudinalWeld``,
+        ``ElbowWeld``, ``BranchWeld``.
+    spec : ScanSpec
+
+    Returns
+    -------
+    ScanPath
+        Segments in time order, meeting end to start.
+
+    Raises
+    ------
+    ConfigError
+        A side the weld does not have (``scan.side``), a start off the seam
+        (``scan.start_angle``), a span beyond one turn or the seam (``scan.span``), an offset or
+        sweep leaving the part -- past the side of the run pipe, past the elbow's end, past half
+        the circumference of a longitudinal weld (``scan.offset``, ``scan.sweep_length``) --, or a
+        spacing the arc-length layer refuses (``scan.spacing``).
+
+    References
+    ----------
+    ``spec/WELDS.md`` (patterns); paper section 3.1 (spacing).
+    """
+    side, start, span, full_turn = _resolve(weld, spec)
+    if spec.pattern is Pattern.SIMPLE:
+        return _simple(weld, spec, side, start, span)
+    return _meander(weld, spec, side, start, span, full_turn)
