@@ -122,7 +122,9 @@ def _as_batch(name: str, value: ArrayLike, components: tuple[str, ...]) -> Float
             f"{name}: must have shape (..., {size}) ({', '.join(components)}), "
             f"got shape {arr.shape}"
         )
-    if not math.isfinite(float(np.add.reduce(arr, axis=None))):
+    with np.errstate(over="ignore", invalid="ignore"):
+        total = float(np.add.reduce(arr, axis=None))
+    if not math.isfinite(total):
         bad = ~np.isfinite(arr)
         if bad.any():
             first = tuple(int(i) for i in np.argwhere(bad)[0])
@@ -344,7 +346,12 @@ def transducer_axis(design: Design, q: ArrayLike) -> FloatArray:
 # inverse geometric model
 # --------------------------------------------------------------------------------------------
 def _raise_first_bad(
-    x: FloatArray, rr: FloatArray, d2: FloatArray, tol: float, design: Design
+    x: FloatArray,
+    rr: FloatArray,
+    d2: FloatArray,
+    tol: float,
+    design: Design,
+    branch: tuple[int, int],
 ) -> None:
     """Raise the error of the first unreachable or singular sample (called only if one exists)."""
     tol2 = tol * tol
@@ -362,11 +369,16 @@ def _raise_first_bad(
     rho = math.sqrt(abs(float(rr[first])))
     d3 = math.sqrt(float(d2[first])) if np.isfinite(d2[first]) else float("nan")
     if type1[first] and type2[first]:
-        kind = f"both types (|rho| = {rho:.3g} m and |d3| = {d3:.3g} m)"
+        kind = (
+            f"both types on branch (sV, sd) = {branch} (|rho| = {rho:.3g} m and |d3| = {d3:.3g} m)"
+        )
     elif type1[first]:
         kind = f"type 1 (|rho| = {rho:.3g} m, on the cylinder X^2 + Y^2 = zk^2)"
     else:
-        kind = f"type 2 (|d3| = {d3:.3g} m, prismatic joint fully retracted)"
+        kind = (
+            f"type 2 on branch (sV, sd) = {branch} (|d3| = {d3:.3g} m, prismatic joint "
+            "fully retracted)"
+        )
     raise SingularityError(f"{label} is singular, {kind} <= singular_tol = {tol:g} m")
 
 
@@ -418,7 +430,7 @@ def _inverse_core(
     if not bad.any():
         return q, None
     if raise_errors:
-        _raise_first_bad(x, rr, d2, tol, design)
+        _raise_first_bad(x, rr, d2, tol, design, (sv, sd))
     q[bad] = np.nan
     return q, ~bad
 
@@ -528,8 +540,11 @@ def inverse_all(
     -------
     q : ndarray, shape (..., 4, 4) [rad, rad, m, rad]
         ``q[..., k, :]`` is branch ``BRANCHES[k]``, i.e. ``(1, 1), (1, -1), (-1, 1), (-1, -1)``.
-        With ``on_error="mask"``, ``(q, ok)`` with ``ok`` of shape ``(...)`` (a sample is
-        singular or unreachable on every branch alike).
+        With ``on_error="mask"``, ``(q, ok)`` with ``ok`` of shape ``(..., 4)``, one flag per
+        branch: unreachable and type-1 poses fail on every branch, but a type-2 pose
+        (``d3 = 0``) only on the two branches of its ``sV`` (the other ``sV`` puts the
+        transducer on the other side, with ``d3 != 0``). With ``on_error="raise"`` any
+        failing branch raises.
 
     References
     ----------
@@ -539,12 +554,14 @@ def inverse_all(
     mode = _check_on_error(on_error)
     xa = _as_batch("x", x, TASK_NAMES)
     out = np.empty(xa.shape[:-1] + (4, 4))
-    ok: FloatArray | None = None
+    ok = np.ones(xa.shape[:-1] + (4,), dtype=bool)
     for k, (sv, sd) in enumerate(BRANCHES):
-        out[..., k, :], ok = _inverse_core(design, xa, sv, sd, tol, mode is OnError.RAISE)
+        out[..., k, :], ok_k = _inverse_core(design, xa, sv, sd, tol, mode is OnError.RAISE)
+        if ok_k is not None:
+            ok[..., k] = ok_k
     _snap_near(out, near)
     if mode is OnError.MASK:
-        return out, (np.ones(xa.shape[:-1], dtype=bool) if ok is None else ok)
+        return out, ok
     return out
 
 
