@@ -54,13 +54,14 @@ __all__ = [
     "is_closed",
 ]
 
-# Gauss-Legendre rules on [-1, 1]: 8 points for the inversion table, 12 for arc_length.
-_X_TAB, _W_TAB = leggauss(8)
+# Gauss-Legendre rules on [-1, 1]: 6 points for the inversion table, 12 for arc_length.
+_X_TAB, _W_TAB = leggauss(6)
 _X_AL, _W_AL = leggauss(12)
 
 _TABLE_RTOL = 1e-14  # per-panel target of the inversion table, relative to the curve length
 _TABLE_MAX_PANELS = 400_000
-_AL_MAX_PANELS = 8192  # per interval in arc_length before falling back to scipy.integrate.quad
+_TABLE_MIN_PANELS = 128  # before refinement; finer panels give better Newton starting points
+_AL_MAX_PANELS = 1024  # per interval in arc_length before the locally adaptive fallback
 _MAX_TAYLOR_STEPS = 2_000_000
 _MAX_FEET = 1_000_000
 
@@ -216,28 +217,33 @@ class _ArcTable:
         active = np.flatnonzero(np.ones(u.shape, dtype=bool).ravel())
         u_flat, lo_f, tg_f = u.reshape(-1), lo.reshape(-1), target.reshape(-1)
         blo_f, bhi_f = blo.reshape(-1), bhi.reshape(-1)
+        dc_f = dc.reshape(-1)
         for _ in range(30):
             if active.size == 0:
                 break
             ua, la = u_flat[active], lo_f[active]
             half = 0.5 * (ua - la)
-            nodes = np.concatenate(
-                [la[:, None] + half[:, None] * (_X_TAB + 1.0), ua[:, None]], axis=1
-            )
-            sp = _speed(curve, nodes)
-            f = half * (sp[:, :-1] @ _W_TAB) - tg_f[active]
+            nodes = la[:, None] + half[:, None] * (_X_TAB + 1.0)
+            f = half * (_speed(curve, nodes) @ _W_TAB) - tg_f[active]
+            d1, d2 = curve.d1(ua), curve.d2(ua)
+            g2 = np.einsum("...i,...i->...", d1, d1)
+            g = np.sqrt(g2)
+            curv = np.abs(np.einsum("...i,...i->...", d1, d2)) / g  # |s''(u)|
             done = np.abs(f) <= tol
             below = f < 0.0
             blo_f[active] = np.where(below, ua, blo_f[active])
             bhi_f[active] = np.where(below, bhi_f[active], ua)
-            un = ua - f / sp[:, -1]
+            un = ua - f / g
             bl, bh = blo_f[active], bhi_f[active]
-            outside = ~((un > bl) & (un < bh))
-            un = np.where(outside, 0.5 * (bl + bh), un)
+            inside = (un > bl) & (un < bh)
+            # Newton's residual after this step is about s'' f^2 / (2 s'^2): when that is below
+            # the tolerance (and the step is small, so the quadratic model holds) stop here.
+            final = inside & (curv * f * f <= 0.5 * tol * g2) & (np.abs(f) <= 1e-4 * dc_f[active])
+            un = np.where(inside, un, 0.5 * (bl + bh))
             u_flat[active] = np.where(done, ua, un)
             # Converged, or the bracket has shrunk to rounding level.
             tiny = (bh - bl) <= 4e-16 * np.maximum(np.abs(bh), 1.0)
-            active = active[~(done | tiny)]
+            active = active[~(done | final | tiny)]
         return u_flat.reshape(u.shape)
 
 
@@ -246,7 +252,7 @@ _TABLES_MAX = 64
 
 
 def _build_table(curve: Curve, a: float, b: float) -> _ArcTable:
-    lo = np.linspace(a, b, 33)
+    lo = np.linspace(a, b, _TABLE_MIN_PANELS + 1)
     hi = lo[1:]
     lo = lo[:-1]
     width = b - a
@@ -265,7 +271,11 @@ def _build_table(curve: Curve, a: float, b: float) -> _ArcTable:
         mid = 0.5 * (lo + hi)
         left, right = gl(lo, mid), gl(mid, hi)
         fine = left + right
-        tol = _TABLE_RTOL * total * (hi - lo) / width + 1e-15 * np.abs(fine)
+        # The floor is what an ulp of the panel's ends is worth (ulp times the mean speed): finer
+        # panels would only chase the integrand's rounding noise (e.g. next to a singularity).
+        h = hi - lo
+        ulp_floor = 8.0 * np.finfo(float).eps * np.maximum(np.abs(hi), width) * np.abs(fine) / h
+        tol = _TABLE_RTOL * total * h / width + 1e-15 * np.abs(fine) + ulp_floor
         ok = np.abs(coarse - fine) <= tol
         stop = n_panels + 2 * lo.size > _TABLE_MAX_PANELS or (hi - lo).max() <= 1e-14 * width
         if stop:
@@ -338,8 +348,8 @@ def arc_length(
 
     Adaptive composite Gauss-Legendre quadrature (12 points per panel, panels halved until two
     successive results agree to ``rtol``; the finer one is returned, so the actual error is
-    usually far below ``rtol``). Intervals that do not settle fall back to
-    ``scipy.integrate.quad``.
+    usually far below ``rtol``). Intervals that do not settle (a near-singular integrand, as
+    next to the side of the run pipe) fall back to locally adaptive bisection of the panels.
 
     Parameters
     ----------
@@ -401,19 +411,15 @@ def arc_length(
             out[active[done]] = cur[done]
             giveup = ~done & (m[active] >= _AL_MAX_PANELS)
             for i in active[giveup]:
-                out[i] = _quad_fallback(curve, lo[i], hi[i], rtol)
+                out[i] = _adaptive_fallback(curve, float(lo[i]), float(hi[i]))
             keep = ~(done | giveup)
             active, prev = active[keep], cur[keep]
     return (sign * out).reshape(shape)
 
 
-def _quad_fallback(curve: Curve, a: float, b: float, rtol: float) -> float:
-    from scipy.integrate import quad
-
-    val, _ = quad(
-        lambda x: float(_speed(curve, np.asarray(x))), a, b, epsabs=0.0, epsrel=rtol, limit=500
-    )
-    return float(val)
+def _adaptive_fallback(curve: Curve, a: float, b: float) -> float:
+    """Locally adaptive (bisection) Gauss-Legendre: for integrands with near-singular ends."""
+    return _build_table(curve, a, b).length
 
 
 def curve_length(curve: Curve, *, rtol: float = 1e-10) -> float:

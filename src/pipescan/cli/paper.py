@@ -1,9 +1,107 @@
-"""`pipescan` sub-commands: paper (being built)."""
+"""`pipescan paper`: the paper's section 3.1 comparison of arc-length spacing methods."""
 
 from __future__ import annotations
 
 import argparse
+import json
+from pathlib import Path
+
+from pipescan.errors import InputError
+
+__all__ = ["register", "format_table"]
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add this module's sub-commands to `sub`."""
+    """Add the ``paper`` sub-command to ``sub``."""
+    p = sub.add_parser(
+        "paper",
+        help="reproduce the paper's section 3.1 comparison (equidistant, taylor, exact)",
+        description=(
+            "Space sweep feet d = 30 mm apart over one turn of the paper's branch weld "
+            "(R1 = 0.3 m, R2 = 0.35 m, z0k = -0.8 m, gamma = 0, N = 6 mm) by each method and "
+            "measure the true segment lengths. Our figures are printed beside the paper's."
+        ),
+    )
+    p.add_argument("--json", action="store_true", help="print the figures as JSON")
+    p.add_argument(
+        "--plot", metavar="FILE.png", type=Path, help="write a figure of the per-segment errors"
+    )
+    p.set_defaults(func=_run)
+
+
+def _fmt(value: float | None, spec: str) -> str:
+    if value is None:
+        return "-"
+    return format(value, spec)
+
+
+def format_table(comparison) -> str:  # type: ignore[no-untyped-def]
+    """The comparison as a plain-text table (our figures beside the paper's printed ones)."""
+    from pipescan.paper import PAPER_PRINTED
+
+    c = comparison.case
+    lines = [
+        f"Paper section 3.1: branch weld R1 = {c.r1:g} m, R2 = {c.r2:g} m, "
+        f"z0k = {c.z0k:g} m, gamma = {c.gamma:g} rad;",
+        f"d = {c.d * 1e3:g} mm, N = {c.resolution * 1e3:g} mm, one turn from "
+        f"phi_start = {c.phi_start:g} rad (full segments only).",
+        "",
+        "{:<12} {:>8} {:>11} {:>7} {:>11} {:>6} {:>10} {:>11} {:>10} {:>8} {:>11}".format(
+            "method",
+            "segments",
+            "e_abs[mm]",
+            "paper",
+            "e_rel[%]",
+            "paper",
+            "std[mm]",
+            "var[mm^2]",
+            "range[mm]",
+            "'Var'",
+            "closing[mm]",
+        ),
+    ]
+    for r in comparison.results:
+        p = PAPER_PRINTED[r.method]
+        lines.append(
+            "{:<12} {:>8d} {:>11} {:>7} {:>11} {:>6} {:>10} {:>11} {:>10} {:>8} {:>11}".format(
+                r.method.value,
+                r.segments,
+                _fmt(r.e_abs_mm, ".4g"),
+                _fmt(p.e_abs_mm, "g"),
+                _fmt(r.e_rel_pct, ".4g"),
+                _fmt(p.e_rel_pct, "g"),
+                _fmt(r.std_mm, ".4g"),
+                _fmt(r.var_mm2, ".4g"),
+                _fmt(r.range_mm, ".4g"),
+                _fmt(p.spread_mm, "g"),
+                _fmt(r.closing_gap_mm, ".4g"),
+            )
+        )
+    lines += [
+        "",
+        "'Var' is the spread the paper labels Var(d_i*) and prints in mm; std, var and range are",
+        "ours, population statistics of the full segment lengths d_i*.",
+    ]
+    return "\n".join(lines)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from pipescan.paper import compare_spacing_methods
+
+    if args.plot is not None:
+        if args.plot.suffix.lower() != ".png":
+            raise InputError(f"--plot must name a .png file, got {str(args.plot)!r}")
+        if not args.plot.parent.exists():
+            raise InputError(f"--plot: directory {str(args.plot.parent)!r} does not exist")
+    comparison = compare_spacing_methods()
+    if args.plot is not None:
+        from pipescan.plotting.paper import write_paper_figure
+
+        write_paper_figure(comparison, args.plot)
+    if args.json:
+        print(json.dumps(comparison.to_dict(), indent=2, allow_nan=False))
+    else:
+        print(format_table(comparison))
+        if args.plot is not None:
+            print(f"\nwrote {args.plot}")
+    return 0
