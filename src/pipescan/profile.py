@@ -116,9 +116,7 @@ class MotionProfile:
 
     def evaluate(
         self, t: ArrayLike
-    ) -> tuple[
-        NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]
-    ]:
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """Position, velocity, acceleration and jerk at times ``t``.
 
         Parameters
@@ -193,8 +191,12 @@ class MotionProfile:
         active = length > 0.0
         pm = np.where(active, p, np.nan)
         return {
-            "position_min": np.fmin(np.nanmin(pm, axis=(0, 2)), np.minimum(self.start, self.target)),
-            "position_max": np.fmax(np.nanmax(pm, axis=(0, 2)), np.maximum(self.start, self.target)),
+            "position_min": np.fmin(
+                np.nanmin(pm, axis=(0, 2)), np.minimum(self.start, self.target)
+            ),
+            "position_max": np.fmax(
+                np.nanmax(pm, axis=(0, 2)), np.maximum(self.start, self.target)
+            ),
             "max_abs_velocity": np.max(np.where(active, np.abs(v), 0.0), axis=(0, 2)),
             "max_abs_acceleration": np.max(np.where(active, np.abs(a), 0.0), axis=(0, 2)),
             "max_abs_jerk": np.max(np.where(active, np.abs(jk), 0.0), axis=1),

@@ -1,0 +1,115 @@
+"""The product's main job: a config becomes a scan path, a timed trajectory and a report.
+
+``plan_scan(config)`` runs the pipeline of ``DESIGN.md`` one way: weld + scan spec -> path
+segments (:func:`pipescan.scan.build_scan`) -> timed task and joint trajectory
+(:func:`pipescan.trajectory.build_trajectory`) -> checks (:func:`pipescan.checks.check_trajectory`).
+Nothing is written here; :mod:`pipescan.export` and the CLI write the files.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from pipescan.checks import Report, check_trajectory
+from pipescan.config import PlanConfig
+from pipescan.manipulator import Manipulator
+from pipescan.scan import ScanPath, build_scan
+from pipescan.trajectory import Trajectory, build_trajectory
+from pipescan.welds import Weld
+
+__all__ = ["Plan", "plan_scan", "spacing_summary"]
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A computed scan plan.
+
+    Attributes
+    ----------
+    config : PlanConfig
+        The configuration it was planned from.
+    manipulator : Manipulator
+    weld : Weld
+    path : ScanPath
+        The scan path (segments without approach and retract).
+    trajectory : Trajectory
+        The timed trajectory, approach and retract included.
+    report : Report
+        Measurements, violations and the inputs as used.
+    """
+
+    config: PlanConfig
+    manipulator: Manipulator
+    weld: Weld
+    path: ScanPath
+    trajectory: Trajectory
+    report: Report
+
+    @property
+    def ok(self) -> bool:
+        """True if the plan passes every check."""
+        return self.report.ok
+
+
+def spacing_summary(path: ScanPath, method: str) -> dict[str, Any]:
+    """The report's ``spacing`` object: ``method, d_m, e_abs_m, e_rel_pct, closing_gap_m``.
+
+    For a simple scan (no sweeps) the numbers are None.
+    """
+    sp = path.spacing
+    if sp is None:
+        return {"method": method, "d_m": None, "e_abs_m": None, "e_rel_pct": None,
+                "closing_gap_m": None}  # fmt: skip
+    closing = getattr(sp, "closing_gap", None)
+    return {
+        "method": method,
+        "d_m": float(sp.d),
+        "e_abs_m": float(sp.e_abs),
+        "e_rel_pct": float(sp.e_rel_pct),
+        "closing_gap_m": None if closing is None else float(closing),
+    }
+
+
+def plan_scan(config: PlanConfig, *, progress: Callable[[int, int], None] | None = None) -> Plan:
+    """Plan a scan: path, trajectory and checks.
+
+    Parameters
+    ----------
+    config : PlanConfig
+        From :func:`pipescan.config.load_config`.
+    progress : callable (done, total), optional
+        Called as the trajectory's segments are sampled.
+
+    Returns
+    -------
+    Plan
+
+    Raises
+    ------
+    ConfigError
+        A geometrically impossible scan (naming the key, e.g. ``scan.sweep_length``).
+    UnreachableError, SingularityError
+        A path the manipulator cannot follow at all (no regular inverse).
+    """
+    path = build_scan(config.weld, config.scan)
+    trajectory = build_trajectory(
+        config.manipulator, path.segments, config.motion, progress=progress
+    )
+    report = check_trajectory(
+        trajectory,
+        config.manipulator,
+        config.checks,
+        path_length=path.length,
+        spacing=spacing_summary(path, config.scan.method.value),
+        inputs=config.tables,
+    )
+    return Plan(
+        config=config,
+        manipulator=config.manipulator,
+        weld=config.weld,
+        path=path,
+        trajectory=trajectory,
+        report=report,
+    )

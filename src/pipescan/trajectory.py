@@ -1,0 +1,550 @@
+"""The timed trajectory of a scan: task and joint samples on one global time grid.
+
+A scan path (the ordered :class:`~pipescan.segments.PathSegment` tuple of
+:func:`pipescan.scan.build_scan`) becomes a trajectory in five parts, each run from rest to
+rest:
+
+1. approach: a joint-space move from ``home`` to the stand-off configuration, the inverse of the
+   pose ``standoff`` metres off the surface along the outward normal above the first path point,
+   with ``phi`` from the orientation rule at that point;
+2. touch-down: a straight line along the normal onto the first path point (``phi`` constant);
+3. the scan's path segments, in order;
+4. lift-off: the straight line back up the normal at the last path point;
+5. retract: a joint-space move back to ``home``.
+
+Path segments (including touch-down and lift-off) are timed by a 1-D jerk-limited profile of
+their arc length ``s(t)``; ``u(s)`` comes from the exact arc-length inversion, and the task
+trajectory from the path derivatives (paper eq. 22). The joint trajectory follows from the
+inverse geometric and instantaneous models. Joint-space moves are timed by a 4-DoF
+time-synchronized profile; their task samples come from the direct models.
+
+All samples lie on the grid ``t = k T_S``; a sample belongs to the segment running at its time;
+the last sample is at or just after the end, at rest at ``home``.
+
+References
+----------
+Paper eq. 22 (``udot``, ``uddot`` from the path profile); ``spec/WELDS.md`` "From path to
+trajectory" and the orientation rule.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from pipescan.arclength import ArcLengthMethod, parameter_at_arc_length
+from pipescan.curves import Curve, Line
+from pipescan.errors import InputError
+from pipescan.manipulator import Manipulator
+from pipescan.profile import MotionProfile, check_limit, joint_move, path_profile
+from pipescan.segments import PathSegment, SegmentKind, Surface
+
+__all__ = [
+    "KIND_CODES",
+    "MotionSpec",
+    "Trajectory",
+    "build_trajectory",
+    "orientation_from_normal",
+    "tilt_angle",
+]
+
+FloatArray = NDArray[np.float64]
+
+#: The integer code of each segment kind in :attr:`Trajectory.kind` (its position here).
+KIND_CODES: tuple[SegmentKind, ...] = tuple(SegmentKind)
+
+_TWO_PI = 2.0 * np.pi
+# Step of the 5-point stencil for dphi/du and d2phi/du2, relative to the parameter range.
+_STENCIL_REL_STEP = 1e-3
+
+
+@dataclass(frozen=True)
+class MotionSpec:
+    """How the scan is timed: path limits, sample time, home and stand-off.
+
+    Parameters
+    ----------
+    speed : float
+        Limit on the transducer speed along a path segment [m/s] (the cruise speed of a sweep).
+    acceleration : float
+        Limit on the path acceleration ``|d2s/dt2|`` [m/s^2].
+    jerk : float
+        Limit on the path jerk ``|d3s/dt3|`` [m/s^3].
+    sample_time : float
+        ``T_S``, the step of the global time grid [s].
+    home : sequence of 4 float
+        Joint configuration the scan starts from and returns to [rad, rad, m, rad].
+    standoff : float
+        Distance of the stand-off pose from the surface along the normal [m] (the config's
+        ``scan.standoff``); the touch-down and lift-off lines have this length.
+
+    Raises
+    ------
+    LimitError
+        A path limit that is not finite and > 0.
+    InputError
+        A bad ``sample_time``, ``home`` or ``standoff``.
+    """
+
+    speed: float = 0.03
+    acceleration: float = 0.2
+    jerk: float = 1.5
+    sample_time: float = 0.01
+    home: tuple[float, float, float, float] = (0.0, float(np.pi), 0.30, 0.0)
+    standoff: float = 0.02
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "speed", float(check_limit("motion.speed", self.speed)))
+        object.__setattr__(
+            self, "acceleration", float(check_limit("motion.acceleration", self.acceleration))
+        )
+        object.__setattr__(self, "jerk", float(check_limit("motion.jerk", self.jerk)))
+        ts = float(self.sample_time)
+        if not (np.isfinite(ts) and ts > 0.0):
+            raise InputError(f"motion.sample_time = {self.sample_time!r}: must be a number > 0")
+        object.__setattr__(self, "sample_time", ts)
+        home = np.asarray(self.home, dtype=float)
+        if home.shape != (4,) or not np.all(np.isfinite(home)):
+            raise InputError(f"motion.home = {self.home!r}: must be 4 finite joint values")
+        object.__setattr__(self, "home", tuple(float(h) for h in home))
+        so = float(self.standoff)
+        if not (np.isfinite(so) and so > 0.0):
+            raise InputError(f"scan.standoff = {self.standoff!r}: must be a number > 0")
+        object.__setattr__(self, "standoff", so)
+
+
+def orientation_from_normal(
+    manipulator: Manipulator, points: ArrayLike, normals: ArrayLike
+) -> FloatArray:
+    """The orientation rule: ``phi = atan2(-n_z, n_r)`` in the arm plane of each point.
+
+    Parameters
+    ----------
+    manipulator : Manipulator
+    points : array_like, shape (..., 3) [m]
+        Transducer points.
+    normals : array_like, shape (..., 3)
+        Inward unit surface normals at the points.
+
+    Returns
+    -------
+    phi : ndarray, shape (...) [rad], in ``[-pi, pi]`` (wrapped).
+
+    References
+    ----------
+    ``spec/WELDS.md``, probe orientation: ``n_r`` along ``Rz(theta1) x0``, ``theta1`` the inverse
+    model's azimuth of the point.
+    """
+    n = np.asarray(normals, dtype=float)
+    theta1 = manipulator.arm_azimuth(points)
+    n_r = n[..., 0] * np.cos(theta1) + n[..., 1] * np.sin(theta1)
+    return np.arctan2(-n[..., 2], n_r)
+
+
+def tilt_angle(axis: ArrayLike, normals: ArrayLike) -> FloatArray:
+    """Angle between the transducer axis ``x_e`` and the inward normal ``n`` [rad].
+
+    Parameters
+    ----------
+    axis, normals : array_like, shape (..., 3)
+        Unit vectors.
+
+    Returns
+    -------
+    ndarray, shape (...) [rad], in ``[0, pi]`` (``atan2`` of the cross and dot products).
+    """
+    a = np.asarray(axis, dtype=float)
+    n = np.asarray(normals, dtype=float)
+    return np.arctan2(np.linalg.norm(np.cross(a, n), axis=-1), np.sum(a * n, axis=-1))
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A sampled scan trajectory (all arrays read-only).
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,) [s]
+        ``k T_S``, strictly increasing.
+    segment : ndarray of int, shape (n,)
+        Segment index of each sample, from 0 in time order.
+    kind : ndarray of int, shape (n,)
+        Kind code of each sample: the index of its :class:`SegmentKind` in :data:`KIND_CODES`.
+    kinds : tuple of SegmentKind
+        Kind of each segment.
+    s : ndarray, shape (n,) [m]
+        Distance the transducer point has travelled within the segment.
+    x, dx, ddx : ndarray, shape (n, 4) [m, m, m, rad] and rates
+        Task trajectory ``X, Y, Z, phi`` (``phi`` unwrapped) and its derivatives.
+    q, dq, ddq : ndarray, shape (n, 4) [rad, rad, m, rad] and rates
+        Joint trajectory (revolute joints unwrapped).
+    u, v : ndarray, shape (n,) [m]
+        Weld coordinates of scan samples; NaN for approach and retract samples.
+    tilt : ndarray, shape (n,) [rad]
+        Angle between the transducer axis and the inward surface normal, for scan, touch-down
+        and lift-off samples (NaN during the joint-space moves).
+    segment_start, segment_duration : ndarray, shape (m,) [s]
+        Start time and duration of each segment.
+    segment_length : ndarray, shape (m,) [m]
+        Path length of each segment (NaN for joint-space moves).
+    sample_time : float
+        ``T_S`` [s].
+    """
+
+    t: FloatArray
+    segment: NDArray[np.int64]
+    kind: NDArray[np.int64]
+    kinds: tuple[SegmentKind, ...]
+    s: FloatArray
+    x: FloatArray
+    dx: FloatArray
+    ddx: FloatArray
+    q: FloatArray
+    dq: FloatArray
+    ddq: FloatArray
+    u: FloatArray
+    v: FloatArray
+    tilt: FloatArray
+    segment_start: FloatArray
+    segment_duration: FloatArray
+    segment_length: FloatArray
+    sample_time: float
+
+    def __post_init__(self) -> None:
+        for name in (
+            "t", "segment", "kind", "s", "x", "dx", "ddx", "q", "dq", "ddq", "u", "v",
+            "tilt", "segment_start", "segment_duration", "segment_length",
+        ):  # fmt: skip
+            arr = getattr(self, name)
+            if arr.flags.writeable:
+                arr = arr.view()
+                arr.setflags(write=False)
+                object.__setattr__(self, name, arr)
+
+    def __len__(self) -> int:
+        return int(self.t.shape[0])
+
+    @property
+    def duration(self) -> float:
+        """Total duration of the motion, sum of the segment durations [s]."""
+        return float(self.segment_start[-1] + self.segment_duration[-1])
+
+    @property
+    def segments(self) -> int:
+        """Number of segments."""
+        return len(self.kinds)
+
+    def segment_kind(self, i: int) -> SegmentKind:
+        """Kind of segment ``i``."""
+        return self.kinds[i]
+
+
+# --------------------------------------------------------------------------------------------
+# building
+# --------------------------------------------------------------------------------------------
+@dataclass
+class _Samples:
+    """Samples of one segment plus its exact end state (for continuity)."""
+
+    s: FloatArray
+    x: FloatArray
+    dx: FloatArray
+    ddx: FloatArray
+    q: FloatArray
+    dq: FloatArray
+    ddq: FloatArray
+    u: FloatArray
+    v: FloatArray
+    tilt: FloatArray
+    q_end: FloatArray
+    phi_end: float
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class _CartesianPiece:
+    kind: SegmentKind
+    curve: Curve
+    length: float
+    surface: Surface
+    profile: MotionProfile
+    coordinates: Any = None  # WeldCoordinates, or None for touch-down / lift-off
+    fixed_normal: FloatArray | None = None  # for touch-down / lift-off: the normal used for tilt
+
+
+def _stencil_phi(
+    manipulator: Manipulator, piece: _CartesianPiece, u: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``phi(u)`` (wrapped) and ``dphi/du``, ``d2phi/du2`` by a 5-point central stencil."""
+    u0, u1 = piece.curve.interval
+    h = _STENCIL_REL_STEP * (u1 - u0)
+    offsets = np.array([-2.0, -1.0, 0.0, 1.0, 2.0]) * h
+    uu = u[None, :] + offsets[:, None]  # (5, n)
+    pts = piece.curve.point(uu)
+    phi = orientation_from_normal(manipulator, pts, piece.surface.inward_normal(pts))
+    centre = phi[2]
+    d = np.angle(np.exp(1j * (phi - centre)))  # differences wrapped to (-pi, pi]
+    phi_u = (d[0] - 8.0 * d[1] + 8.0 * d[3] - d[4]) / (12.0 * h)
+    phi_uu = (-d[0] + 16.0 * d[1] + 16.0 * d[3] - d[4]) / (12.0 * h * h)  # d[2] == 0
+    return centre, phi_u, phi_uu
+
+
+def _sample_cartesian(
+    manipulator: Manipulator,
+    piece: _CartesianPiece,
+    tau: FloatArray,
+    q_prev: FloatArray,
+    phi_prev: float,
+    constant_phi: float | None,
+) -> _Samples:
+    """Sample a path segment at local times ``tau`` (plus its end), continuing from ``q_prev``."""
+    taus = np.append(tau, piece.profile.duration)  # the last row is the exact end
+    p, vel, acc, _ = piece.profile.evaluate(taus)
+    s = np.clip(p[:, 0], 0.0, piece.length)
+    sdot, sddot = vel[:, 0], acc[:, 0]
+    u_start = piece.curve.interval[0]
+    u = parameter_at_arc_length(piece.curve, u_start, s, method=ArcLengthMethod.EXACT)
+    u = np.clip(u, *piece.curve.interval)
+    pos = piece.curve.point(u)
+    d1 = piece.curve.d1(u)
+    d2 = piece.curve.d2(u)
+    speed = np.linalg.norm(d1, axis=-1)
+    udot = sdot / speed
+    uddot = (sddot - np.sum(d1 * d2, axis=-1) * udot**2 / speed) / speed  # paper eq. 22
+    n = len(taus)
+    x = np.empty((n, 4))
+    dx = np.empty((n, 4))
+    ddx = np.empty((n, 4))
+    x[:, :3] = pos
+    dx[:, :3] = d1 * udot[:, None]
+    ddx[:, :3] = d2 * (udot**2)[:, None] + d1 * uddot[:, None]
+    if constant_phi is not None:
+        x[:, 3] = constant_phi
+        dx[:, 3] = 0.0
+        ddx[:, 3] = 0.0
+    else:
+        phi, phi_u, phi_uu = _stencil_phi(manipulator, piece, u)
+        phi = np.unwrap(phi)
+        phi += _TWO_PI * np.round((phi_prev - phi[0]) / _TWO_PI)
+        x[:, 3] = phi
+        dx[:, 3] = phi_u * udot
+        ddx[:, 3] = phi_uu * udot**2 + phi_u * uddot
+    q = manipulator.inverse_path(x, start=q_prev)
+    dq = manipulator.joint_velocity(q, dx)
+    ddq = manipulator.joint_acceleration(q, dq, dx, ddx)
+    normals = (
+        np.broadcast_to(piece.fixed_normal, pos.shape)
+        if piece.fixed_normal is not None
+        else piece.surface.inward_normal(pos)
+    )
+    tilt = tilt_angle(manipulator.transducer_axis(q), normals)
+    if piece.coordinates is not None:
+        wu, wv = piece.coordinates(u[:-1])
+        wu = np.asarray(wu, dtype=float)
+        wv = np.asarray(wv, dtype=float)
+    else:
+        wu = wv = np.full(n - 1, np.nan)
+    return _Samples(
+        s=s[:-1],
+        x=x[:-1],
+        dx=dx[:-1],
+        ddx=ddx[:-1],
+        q=q[:-1],
+        dq=dq[:-1],
+        ddq=ddq[:-1],
+        u=wu,
+        v=wv,
+        tilt=tilt[:-1],
+        q_end=q[-1],
+        phi_end=float(x[-1, 3]),
+        extra={"x_end": x[-1]},
+    )
+
+
+def _sample_joint_move(
+    manipulator: Manipulator, profile: MotionProfile, tau: FloatArray
+) -> _Samples:
+    """Sample a joint-space move at local times ``tau``; task samples from the direct models."""
+    q, dq, ddq, _ = profile.evaluate(tau)
+    x = manipulator.forward(q)
+    dx = manipulator.task_velocity(q, dq)
+    ddx = manipulator.task_acceleration(q, dq, ddq)
+    # distance travelled: trapezoidal integral of the point's speed from rest at tau = 0
+    speed = np.linalg.norm(dx[:, :3], axis=-1)
+    times = np.concatenate([[0.0], tau])
+    speeds = np.concatenate([[0.0], speed])
+    s = np.cumsum(0.5 * (speeds[1:] + speeds[:-1]) * np.diff(times))
+    nan = np.full(len(tau), np.nan)
+    return _Samples(
+        s=s, x=x, dx=dx, ddx=ddx, q=q, dq=dq, ddq=ddq, u=nan, v=nan.copy(), tilt=nan.copy(),
+        q_end=profile.target, phi_end=float(manipulator.forward(profile.target)[3]),
+    )  # fmt: skip
+
+
+def _limits(manipulator: Manipulator) -> tuple[FloatArray, FloatArray, FloatArray]:
+    lim = manipulator.limits
+    return (
+        np.asarray(lim.velocity, dtype=float),
+        np.asarray(lim.acceleration, dtype=float),
+        np.asarray(lim.jerk, dtype=float),
+    )
+
+
+def build_trajectory(
+    manipulator: Manipulator,
+    segments: Sequence[PathSegment],
+    motion: MotionSpec,
+    *,
+    progress: Callable[[int, int], None] | None = None,
+) -> Trajectory:
+    """Time a scan path and sample it, with approach and retract, on the global grid.
+
+    Parameters
+    ----------
+    manipulator : Manipulator
+        Kinematics and joint limits (the joint-space moves use the joint limits).
+    segments : sequence of PathSegment
+        The scan path in time order, consecutive segments meeting end to start.
+    motion : MotionSpec
+        Path limits, sample time, home configuration and stand-off distance.
+    progress : callable (done, total), optional
+        Called after each segment is sampled.
+
+    Returns
+    -------
+    Trajectory
+
+    Raises
+    ------
+    InputError
+        No segments.
+    UnreachableError, SingularityError
+        A path or stand-off pose the manipulator cannot reach regularly.
+    """
+    if not segments:
+        raise InputError("scan: the scan path has no segments")
+    home = np.asarray(motion.home, dtype=float)
+    vel, acc, jrk = _limits(manipulator)
+
+    def timed(length: float) -> MotionProfile:
+        return path_profile(length, motion.speed, motion.acceleration, motion.jerk)
+
+    # -- the stand-off pose above the first point, and the touch-down / lift-off lines
+    first, last = segments[0], segments[-1]
+    p_first = first.curve.point(first.curve.interval[0])
+    n_first = first.surface.inward_normal(p_first)
+    p_last = last.curve.point(last.curve.interval[1])
+    n_last = last.surface.inward_normal(p_last)
+    phi_first = float(orientation_from_normal(manipulator, p_first, n_first))
+    standoff_x = np.append(p_first - motion.standoff * n_first, phi_first)
+    q_standoff = np.asarray(manipulator.inverse(standoff_x, near=home), dtype=float)
+    phi_standoff = float(manipulator.forward(q_standoff)[3])  # phi_first + 2 pi k, near home
+
+    touch = Line(standoff_x[:3], p_first)
+    lift = Line(p_last, p_last - motion.standoff * n_last)
+    pieces: list[_CartesianPiece | MotionProfile] = [joint_move(home, q_standoff, vel, acc, jrk)]
+    pieces.append(
+        _CartesianPiece(
+            SegmentKind.APPROACH, touch, touch.length, first.surface, timed(touch.length),
+            fixed_normal=n_first,
+        )
+    )  # fmt: skip
+    for seg in segments:
+        pieces.append(
+            _CartesianPiece(
+                seg.kind, seg.curve, float(seg.length), seg.surface, timed(float(seg.length)),
+                coordinates=seg.coordinates,
+            )
+        )  # fmt: skip
+    pieces.append(
+        _CartesianPiece(
+            SegmentKind.RETRACT, lift, lift.length, last.surface, timed(lift.length),
+            fixed_normal=n_last,
+        )
+    )  # fmt: skip
+    kinds = [SegmentKind.APPROACH] + [p.kind for p in pieces[1:] if isinstance(p, _CartesianPiece)]
+    kinds.append(SegmentKind.RETRACT)
+    n_seg = len(pieces) + 1  # the retract joint move is timed once the lift-off end is known
+
+    # -- the global grid needs every duration; the retract's depends on the lift-off end pose,
+    #    so the Cartesian pieces are sampled first on the grid of the known start times.
+    ts = motion.sample_time
+    durations = [p.duration if isinstance(p, MotionProfile) else p.profile.duration for p in pieces]
+    starts = np.concatenate([[0.0], np.cumsum(durations)])  # start of each piece + retract
+
+    def grid_index(time: float) -> int:  # first grid index at or after ``time``
+        return int(np.ceil(time / ts - 1e-9))
+
+    def local_times(i: int, end: float, is_last: bool) -> FloatArray:
+        # samples k T_S in [starts[i], end); the last segment also takes the first one >= end
+        k0 = grid_index(starts[i])
+        k1 = grid_index(end) + (1 if is_last else 0)
+        return np.arange(k0, max(k0, k1)) * ts - starts[i]
+
+    results: list[_Samples] = []
+    q_prev = home
+    phi_prev = phi_standoff
+    for i, piece in enumerate(pieces):
+        if isinstance(piece, MotionProfile):
+            smp = _sample_joint_move(manipulator, piece, local_times(i, starts[i + 1], False))
+        else:
+            const = phi_standoff if piece.kind is SegmentKind.APPROACH else None
+            if piece.kind is SegmentKind.RETRACT:
+                const = phi_prev
+            smp = _sample_cartesian(
+                manipulator,
+                piece,
+                local_times(i, starts[i + 1], False),
+                q_prev,
+                phi_prev,
+                const,
+            )
+        results.append(smp)
+        q_prev, phi_prev = smp.q_end, smp.phi_end
+        if progress is not None:
+            progress(i + 1, n_seg)
+    retract = joint_move(q_prev, home, vel, acc, jrk)
+    durations.append(retract.duration)
+    results.append(
+        _sample_joint_move(
+            manipulator, retract, local_times(n_seg - 1, starts[-1] + retract.duration, True)
+        )
+    )
+    if progress is not None:
+        progress(n_seg, n_seg)
+
+    counts = [len(r.s) for r in results]
+    seg_index = np.repeat(np.arange(n_seg), counts)
+    codes = np.array([KIND_CODES.index(k) for k in kinds], dtype=np.int64)
+    t = np.arange(int(sum(counts))) * ts
+    lengths = np.array(
+        [np.nan] + [p.length for p in pieces if isinstance(p, _CartesianPiece)] + [np.nan]
+    )
+
+    def cat(name: str) -> FloatArray:
+        return np.concatenate([getattr(r, name) for r in results])
+
+    return Trajectory(
+        t=t,
+        segment=seg_index.astype(np.int64),
+        kind=codes[seg_index],
+        kinds=tuple(kinds),
+        s=cat("s"),
+        x=cat("x"),
+        dx=cat("dx"),
+        ddx=cat("ddx"),
+        q=cat("q"),
+        dq=cat("dq"),
+        ddq=cat("ddq"),
+        u=cat("u"),
+        v=cat("v"),
+        tilt=cat("tilt"),
+        segment_start=starts[:n_seg].copy(),
+        segment_duration=np.array(durations),
+        segment_length=lengths,
+        sample_time=ts,
+    )
