@@ -23,6 +23,8 @@ __all__ = ["register"]
 
 _JOINT_UNITS = ("rad", "rad", "m", "rad")
 _TASK_UNITS = ("m", "m", "m", "rad")
+_JOINT_HELP = ("theta1 [rad]", "theta2 [rad]", "d3 [m]", "theta4 [rad]")
+_TASK_HELP = ("X [m]", "Y [m]", "Z [m]", "phi [rad]")
 
 
 def _manipulator(config: str | None) -> Any:
@@ -45,7 +47,7 @@ def _finite(name: str, value: float) -> float:
 
 
 def _fmt(value: float, unit: str) -> str:
-    value = float(value) + 0.0  # no "-0.000"
+    value = round(float(value), 12) + 0.0  # no "-0.000000000"
     if unit == "rad":
         return f"{value: .9f} rad ({math.degrees(value): .4f} deg)"
     return f"{value: .9f} m"
@@ -107,7 +109,7 @@ def _print_status(info: dict[str, Any], indent: str = "  ") -> None:
 
 def _run_fk(args: argparse.Namespace) -> int:
     manipulator = _manipulator(args.config)
-    q = np.array([_finite(n, v) for n, v in zip(("Q1", "Q2", "Q3", "Q4"), args.q, strict=True)])
+    q = np.array([_finite(n, getattr(args, n)) for n in ("Q1", "Q2", "Q3", "Q4")])
     info = _describe(manipulator, q)
     if args.json:
         print(json.dumps({"command": "fk", **info}, indent=2))
@@ -117,7 +119,9 @@ def _run_fk(args: argparse.Namespace) -> int:
     print("pose x (transducer point in F0, pitch in the arm plane):")
     _print_pose(info)
     ax = info["transducer_axis"]
-    print("  x_e    = [" + ", ".join(f"{v + 0.0: .6f}" for v in ax) + "] (transducer axis)")
+    print(
+        "  x_e    = [" + ", ".join(f"{round(v, 6) + 0.0: .6f}" for v in ax) + "] (transducer axis)"
+    )
     _print_status(info)
     return 0
 
@@ -126,7 +130,7 @@ def _run_ik(args: argparse.Namespace) -> int:
     from pipescan.manipulator import BRANCHES, DEFAULT_HOME
 
     manipulator = _manipulator(args.config)
-    x = np.array([_finite(n, v) for n, v in zip(("X", "Y", "Z", "PHI"), args.x, strict=True)])
+    x = np.array([_finite(n, getattr(args, n)) for n in ("X", "Y", "Z", "PHI")])
     if args.branch is not None and args.all:
         raise InputError("--branch and --all: give one of them, not both")
     if args.all:
@@ -175,7 +179,8 @@ def register(sub: argparse._SubParsersAction) -> None:
             "theta2 [rad], d3 [m], theta4 [rad], with its singularity margins."
         ),
     )
-    fk.add_argument("q", nargs=4, type=float, metavar=("Q1", "Q2", "Q3", "Q4"))
+    for name, what in zip(("Q1", "Q2", "Q3", "Q4"), _JOINT_HELP, strict=True):
+        fk.add_argument(name, type=float, help=what)
     fk.add_argument("--json", action="store_true", help="print one JSON object")
     fk.add_argument("--config", metavar="CONFIG", help="take the manipulator from a config")
     fk.set_defaults(func=_run_fk)
@@ -189,7 +194,8 @@ def register(sub: argparse._SubParsersAction) -> None:
             "on all four; revolute angles nearest the home configuration."
         ),
     )
-    ik.add_argument("x", nargs=4, type=float, metavar=("X", "Y", "Z", "PHI"))
+    for name, what in zip(("X", "Y", "Z", "PHI"), _TASK_HELP, strict=True):
+        ik.add_argument(name, type=float, help=what)
     ik.add_argument("--all", action="store_true", help="all four branches")
     ik.add_argument(
         "--branch", nargs=2, type=_sign, metavar=("SV", "SD"), help="branch signs, each +1 or -1"

@@ -1,0 +1,135 @@
+"""The ``pipescan fk`` and ``pipescan ik`` commands."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from pipescan.cli import main
+from pipescan.manipulator import Manipulator, wrap_angle
+
+HOME = ["0", str(math.pi), "0.3", "0"]
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_fk_readable(capsys):
+    code, out, err = run(capsys, "fk", *HOME)
+    assert code == 0 and err == ""
+    assert "theta1 =  0.000000000 rad" in out
+    assert "d3     =  0.300000000 m" in out
+    # rho = a1 - (xk + a4) = 0.30 with d3 straight down
+    assert "X      =  0.300000000 m" in out
+    assert "Y      =  0.020000000 m" in out
+    assert "Z      = -0.300000000 m" in out
+    assert "phi    =  3.141592654 rad ( 180.0000 deg)" in out
+    assert "singularity: regular" in out and "joint limits: within" in out
+
+
+def test_fk_json_matches_the_model(capsys):
+    q = [0.4, 2.9, 0.5, -0.3]
+    code, out, _ = run(capsys, "fk", *map(str, q), "--json")
+    assert code == 0
+    data = json.loads(out)
+    x = Manipulator.default().forward(q)
+    assert data["command"] == "fk"
+    np.testing.assert_allclose(list(data["x"].values()), x, rtol=0, atol=1e-15)
+    assert list(data["q"]) == ["theta1", "theta2", "d3", "theta4"]
+    assert list(data["x"]) == ["X", "Y", "Z", "phi"]
+    assert data["singularity"] == "regular" and data["within_limits"] is True
+    assert data["d3_margin_m"] == pytest.approx(0.5)
+
+
+def test_fk_reports_limits_and_singularity(capsys):
+    code, out, _ = run(capsys, "fk", "0", "3.0", "0", "3.0")
+    assert code == 0
+    assert "singularity: type2" in out
+    assert "joint limits: outside (d3 = 0 outside [0.05, 0.95]; theta4 = 3 outside" in out
+
+
+def test_ik_single_branch_round_trip(capsys):
+    x = [0.55, 0.1, -0.4, 2.8]
+    code, out, _ = run(capsys, "ik", *map(str, x), "--json")
+    assert code == 0
+    data = json.loads(out)
+    assert len(data["solutions"]) == 1
+    sol = data["solutions"][0]
+    assert sol["branch"] == [1, 1]
+    q = np.array(list(sol["q"].values()))
+    xr = Manipulator.default().forward(q)
+    np.testing.assert_allclose(xr[:3], x[:3], atol=1e-14)
+    assert abs(wrap_angle(xr[3] - x[3])) < 1e-14
+    assert q[2] > 0
+    # revolute angles nearest home (0, pi, -, 0)
+    assert abs(q[0]) <= math.pi and abs(q[1] - math.pi) <= math.pi and abs(q[3]) <= math.pi
+
+
+def test_ik_all_branches(capsys):
+    x = [0.55, 0.1, -0.4, 2.8]
+    code, out, _ = run(capsys, "ik", *map(str, x), "--all", "--json")
+    assert code == 0
+    sols = json.loads(out)["solutions"]
+    assert [s["branch"] for s in sols] == [[1, 1], [1, -1], [-1, 1], [-1, -1]]
+    m = Manipulator.default()
+    for s in sols:
+        q = np.array(list(s["q"].values()))
+        np.testing.assert_allclose(m.forward(q)[:3], x[:3], atol=1e-14)
+        assert np.sign(q[2]) == s["branch"][1]
+    code, out, _ = run(capsys, "ik", *map(str, x), "--all")
+    assert code == 0
+    assert out.count("branch (sV, sd) = ") == 4
+    assert "branch (sV, sd) = (+1, +1)  (the real manipulator):" in out
+
+
+def test_ik_branch_option_and_negative_numbers(capsys):
+    code, out, _ = run(capsys, "ik", "-0.5", "-0.2", "-0.6", "-3.0", "--branch", "-1", "1")
+    assert code == 0
+    assert "branch (sV, sd) = (-1, +1):" in out
+    assert "m" in out and "rad" in out and "deg" in out
+
+
+@pytest.mark.parametrize(
+    ("argv", "match"),
+    [
+        (["ik", "0", "0", "0", "0"], "is unreachable: X^2 + Y^2 = 0 m^2 < zk^2"),
+        (["ik", "0.3", "0.02", "0", str(math.pi)], "is singular, type 2"),
+        (["ik", "0.02", "0", "-0.3", "0"], "is singular, type 1"),
+        (["fk", "0", "0", "nan", "0"], "Q3 = nan: must be finite"),
+        (["ik", "0.5", "0", "inf", "0"], "Z = inf: must be finite"),
+        (["ik", "0.5", "0", "0", "0", "--branch", "2", "1"], "'2' is not +1 or -1"),
+        (["ik", "0.5", "0", "0", "0", "--all", "--branch", "1", "1"], "give one of them"),
+        (["fk", "0", "0", "0"], "the following arguments are required"),
+        (["fk", "a", "0", "0", "0"], "invalid float value: 'a'"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(capsys, argv, match):
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse errors exit from inside the parser
+        code = exc.code
+    out, err = capsys.readouterr()
+    assert code == 2
+    assert out == ""
+    assert err.count("\n") == 1 and match in err
+    assert "Traceback" not in err
+
+
+def test_console_script_exit_code():
+    proc = subprocess.run(
+        [sys.executable, "-m", "pipescan", "ik", "0", "0", "0", "0"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 2
+    assert proc.stdout == "" and proc.stderr.startswith("pipescan: error: x = ")
+    assert proc.stderr.count("\n") == 1
