@@ -252,7 +252,14 @@ class TorusSurface:
 
 @dataclass(frozen=True)
 class AxialLine:
-    """The line ``(x, y, Z)`` parallel to ``z0``, parametrized by the height ``Z`` in ``[z0, z1]``."""
+    """The line ``(x, y, Z)`` parallel to ``z0``, parametrized by its height ``Z`` in ``[z0, z1]``.
+
+    Parameters
+    ----------
+    x, y : float [m]
+    z0, z1 : float [m]
+        ``z0 < z1``.
+    """
 
     x: float
     y: float
@@ -329,7 +336,7 @@ class ShiftedCurve:
 
 @dataclass(frozen=True)
 class TorusOffsetCurve:
-    """Points on a torus at arc distance ``v`` from the circle ``theta = 0``, along the torus circles.
+    """Points of a torus at arc distance ``v`` from its circle ``theta = 0``, along torus circles.
 
     With tube azimuth ``alpha = w + alpha_shift`` (``w`` the weld parameter), the point is the
     torus point at bend angle ``theta(w) = v / (R_b + R cos alpha)``: a closed-form curve, not
@@ -656,7 +663,7 @@ class _WeldBase:
         return self.sweep(side, foot, v0, v1).curve  # type: ignore[attr-defined, no-any-return]
 
     def check_extent(self, side: Side, v: float, w0: float, w1: float, key: str) -> None:
-        """Raise ``ConfigError(key)`` if offset ``v`` leaves the part for some ``w`` in ``[w0, w1]``."""
+        """Raise ``ConfigError(key)`` if offset ``v`` leaves the part somewhere in ``[w0, w1]``."""
         return None
 
 
@@ -740,7 +747,7 @@ class CircumferentialWeld(_WeldBase):
 
 @dataclass(frozen=True)
 class LongitudinalWeld(_WeldBase):
-    """A straight seam along ``z0`` on the clamped pipe at ``azimuth``, from ``z_start`` to ``z_end``.
+    """A straight seam along ``z0`` on the clamped pipe at ``azimuth``, ``z_start <= Z <= z_end``.
 
     Weld parameter: the height ``Z`` [m] (arc length along the seam = ``Z - z_start``). Sides
     ``ccw`` (towards increasing azimuth) and ``cw``. Sweep: the horizontal circle arc at the
@@ -997,10 +1004,11 @@ def _section_radius_at(
 ) -> NDArray[np.float64]:
     """Radial distance ``r`` at section arc length ``s`` from the weld point ``r = r1``.
 
-    Closed form of the run-pipe section's arc length (an ellipse with semi-axes ``a = r2/|cos u|``
-    in ``r`` and ``r2`` in ``z``): with ``r = a sin(psi)``, ``s(psi) = a (E(psi | m) - E(psi1 | m))``,
-    ``m = sin^2 u``, ``E`` the incomplete elliptic integral of the second kind; inverted by Newton's
-    method from below (``s(psi)`` is concave, so the iterates increase monotonically to the root).
+    Closed form of the run-pipe section's arc length (an ellipse with semi-axes
+    ``a = r2 / |cos u|`` in ``r`` and ``r2`` in ``z``): with ``r = a sin(psi)``,
+    ``s(psi) = a (E(psi | m) - E(psi1 | m))``, ``m = sin^2 u``, ``E`` the incomplete elliptic
+    integral of the second kind; inverted by Newton's method from below (``s(psi)`` is concave,
+    so the iterates increase monotonically to the root).
     At ``cos u = 0`` the section is the straight line ``r = r1 + s``. Vectorized over ``u, s``.
     """
     u, s = np.broadcast_arrays(np.asarray(u, dtype=float), np.asarray(s, dtype=float))
@@ -1023,7 +1031,7 @@ def _section_radius_at(
 
 
 def _section_length_to_side(r1: float, r2: float, max_abs_cos: float) -> float:
-    """Arc length along the run-pipe section from the weld to the side of V2 [m] (inf at cos u = 0)."""
+    """Run-pipe section length from the weld to the side of V2 [m] (inf at ``cos u = 0``)."""
     if max_abs_cos <= 0.0:
         return math.inf
     a = r2 / max_abs_cos
@@ -1109,7 +1117,7 @@ class BranchWeld(_WeldBase):
         return CylinderSurface(self.r2, np.array([0.0, 0.0, self.z0k]), self.run_axis)
 
     def length_to_side(self, w0: float, w1: float) -> float:
-        """Shortest run-side section length from the weld to the side of V2 over ``[w0, w1]`` [m]."""
+        """Shortest run-side section length from the weld to V2's side over ``[w0, w1]`` [m]."""
         return _section_length_to_side(self.r1, self.r2, _angle_interval_max_abs_cos(w0, w1))
 
     def check_extent(self, side: Side, v: float, w0: float, w1: float, key: str) -> None:
@@ -1208,7 +1216,7 @@ class BranchWeld(_WeldBase):
             n = 2 * n - 1
 
     def section_point(self, foot: ArrayLike, r: ArrayLike) -> NDArray[np.float64]:
-        """The run-side point at weld parameter ``foot`` and radial distance ``r``, shape (..., 3)."""
+        """The run-side point at weld parameter ``foot`` and radial distance ``r``, (..., 3) [m]."""
         foot, r = np.broadcast_arrays(np.asarray(foot, float), np.asarray(r, float))
         a = foot + self.gamma
         z = self.z0k + np.sqrt(self.r2**2 - (r * np.cos(foot)) ** 2)

@@ -1,0 +1,306 @@
+"""Scan patterns: every weld, both sides, simple and meander, against independent references.
+
+Offsets and weld arc lengths are measured with this suite's own formulas and scipy quadrature
+(see ``test_welds.py``), never with :mod:`pipescan.arclength`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from test_welds import (
+    CASES,
+    case_id,
+    fd_length,
+    ref_distance,
+    ref_offset,
+    weld_length,
+    weld_point,
+)
+
+from pipescan.arclength import ArcLengthMethod, SpacingMode
+from pipescan.errors import ConfigError
+from pipescan.scan import Pattern, ScanPath, ScanSpec, build_scan
+from pipescan.segments import SegmentKind
+from pipescan.welds import (
+    BranchWeld,
+    CircumferentialWeld,
+    ElbowWeld,
+    LongitudinalWeld,
+    Side,
+)
+
+
+def spline_tol(weld, side) -> float:
+    return 1e-6 if isinstance(weld, BranchWeld) and side is Side.RUN else 1e-9
+
+
+def check_path(path: ScanPath, n_checked: int = 12) -> None:
+    """The properties every scan path must have, measured independently."""
+    weld, spec, side = path.weld, path.spec, path.side
+    c, far = spec.offset, spec.offset + spec.sweep_length
+    segs = path.segments
+    # Continuity.
+    for a, b in zip(segs[:-1], segs[1:], strict=True):
+        gap = np.linalg.norm(
+            a.curve.point(a.curve.interval[1]) - b.curve.point(b.curve.interval[0])
+        )
+        assert gap <= 1e-9
+    # Every point on the intended surface.
+    for seg in segs:
+        assert seg.surface is not None
+        p = seg.curve.point(np.linspace(*seg.curve.interval, 201))
+        assert np.max(np.abs(ref_distance(weld, side, p))) <= 1e-9
+        assert np.max(np.abs(seg.surface.distance(p))) <= 1e-9
+    first = float(path.feet[0]) if path.feet.size else None
+    if spec.pattern is Pattern.SIMPLE:
+        assert len(segs) == 1 and segs[0].kind is SegmentKind.PATH and path.spacing is None
+        seg = segs[0]
+        a, b = seg.curve.interval
+        start = (
+            spec.start_angle
+            if spec.start_angle is not None
+            else (weld.z_start if isinstance(weld, LongitudinalWeld) else 0.0)
+        )
+        assert a == pytest.approx(start, abs=1e-15)
+        v, off = ref_offset(weld, side, np.array([a]), seg.curve.point(a)[None])
+        assert abs(v[0] - c) <= spline_tol(weld, side) and off[0] <= spline_tol(weld, side)
+        assert abs(seg.length - fd_length(seg.curve)) <= 1e-9
+        u_coord, v_coord = seg.coordinates(np.array([a, b]))
+        assert u_coord[0] == pytest.approx(0.0, abs=1e-12)
+        assert u_coord[1] == pytest.approx(weld_length(weld, a, b), abs=1e-9)
+        assert np.all(v_coord == c)
+        return
+    kinds = [s.kind for s in segs]
+    assert kinds[0::2] == [SegmentKind.SWEEP] * len(path.feet)
+    assert kinds[1::2] == [SegmentKind.INDEX] * (len(path.feet) - 1)
+    sweeps, indexes = segs[0::2], segs[1::2]
+    assert [s.index for s in sweeps] == list(range(len(sweeps)))
+    assert [s.index for s in indexes] == list(range(1, len(sweeps)))
+    # Feet d apart along the weld (exact method), first foot at the start.
+    if spec.method is ArcLengthMethod.EXACT:
+        d = path.spacing.d
+        if spec.spacing_mode is SpacingMode.FIXED:
+            assert d == spec.spacing
+        for k in range(len(path.feet) - 1):
+            gap = weld_length(weld, path.feet[k], path.feet[k + 1])
+            assert abs(gap - d) <= 1e-9
+    picks = np.unique(np.linspace(0, len(sweeps) - 1, n_checked).astype(int))
+    for k in picks:
+        seg = sweeps[k]
+        foot = float(path.feet[k])
+        a, b = seg.curve.interval
+        params = np.linspace(a, b, 5)
+        v, off = ref_offset(weld, side, np.full(5, foot), seg.curve.point(params))
+        assert np.max(off) <= 1e-9
+        lo, hi = (c, far) if k % 2 == 0 else (far, c)
+        assert abs(v[0] - lo) <= 1e-9 and abs(v[-1] - hi) <= 1e-9  # alternating direction
+        assert np.all(np.diff(v) * (1 if k % 2 == 0 else -1) > 0)
+        assert np.all((v >= c - 1e-9) & (v <= far + 1e-9))
+        u_coord, v_coord = seg.coordinates(params)
+        assert np.allclose(v_coord, v, rtol=0, atol=1e-9)
+        assert np.allclose(u_coord, weld_length(weld, first, foot), rtol=0, atol=1e-9)
+        assert abs(seg.length - spec.sweep_length) <= 1e-12
+        assert abs(fd_length(seg.curve) - spec.sweep_length) <= 1e-9
+    tol = spline_tol(weld, side)
+    for k in picks[picks > 0]:
+        seg = indexes[k - 1]
+        a, b = seg.curve.interval
+        assert a == pytest.approx(path.feet[k - 1], abs=1e-15)
+        assert b == pytest.approx(path.feet[k], abs=1e-15)
+        params = np.linspace(a, b, 5)
+        v, off = ref_offset(weld, side, params, seg.curve.point(params))
+        v_idx = far if k % 2 == 1 else c
+        assert np.max(np.abs(v - v_idx)) <= tol and np.max(off) <= tol
+        u_coord, v_coord = seg.coordinates(params)
+        assert np.all(v_coord == v_idx)
+        ref_u = [weld_length(weld, first, p) for p in params]
+        assert np.allclose(u_coord, ref_u, rtol=0, atol=1e-9)
+        assert abs(seg.length - fd_length(seg.curve)) <= 1e-9
+
+
+@pytest.mark.parametrize("pattern", list(Pattern), ids=lambda p: p.value)
+@pytest.mark.parametrize("case", CASES, ids=case_id)
+def test_every_weld_side_and_pattern(case, pattern):
+    weld, side = case
+    spec = ScanSpec(pattern=pattern, side=side, offset=0.008, sweep_length=0.04, spacing=0.05)
+    path = build_scan(weld, spec)
+    assert path.side is side
+    check_path(path, n_checked=6)
+
+
+def test_default_branch_meander_on_the_run_pipe():
+    weld = BranchWeld()
+    path = build_scan(weld, ScanSpec())
+    assert path.side is Side.RUN
+    check_path(path, n_checked=10)
+    # A full turn with FIXED spacing: the feet stop short of the first one; the last gap
+    # (not scanned) is the shorter closing gap.
+    perimeter = weld_length(weld, 0.0, 2 * np.pi)
+    n = math.ceil(perimeter / 0.03)
+    assert path.feet.size == n
+    closing = weld_length(weld, path.feet[-1], 2 * np.pi)
+    assert 0.0 < closing <= 0.03
+    assert path.spacing.closing_gap == pytest.approx(closing, abs=1e-9)
+    assert not path.feet.flags.writeable
+
+
+def test_even_spacing_divides_the_turn():
+    weld = BranchWeld()
+    path = build_scan(weld, ScanSpec(spacing_mode=SpacingMode.EVEN, spacing=0.07, side=Side.BRANCH))
+    perimeter = weld_length(weld, 0.0, 2 * np.pi)
+    n = math.ceil(perimeter / 0.07)
+    assert path.feet.size == n  # the closing foot (= the first) is not swept twice
+    gaps = [weld_length(weld, a, b) for a, b in zip(path.feet[:-1], path.feet[1:], strict=True)]
+    assert np.allclose(gaps, perimeter / n, atol=1e-9)
+    assert weld_length(weld, path.feet[-1], 2 * np.pi) == pytest.approx(perimeter / n, abs=1e-9)
+    check_path(path, n_checked=5)
+
+
+@pytest.mark.parametrize(
+    ("weld", "start", "span"),
+    [
+        (BranchWeld(), np.pi / 2, 0.8),  # starts on a straight section (cos u = 0)
+        (BranchWeld(gamma=0.4), -1.0, 3.0),
+        (ElbowWeld(), 2.5, 1.5),
+        (CircumferentialWeld(), 1.0, 0.4),
+        (LongitudinalWeld(), -0.55, 0.2),
+    ],
+)
+@pytest.mark.parametrize("pattern", list(Pattern), ids=lambda p: p.value)
+def test_partial_span_from_a_start_angle(weld, start, span, pattern):
+    for side in weld.sides:
+        spec = ScanSpec(pattern=pattern, side=side, start_angle=start, span=span, spacing=0.04)
+        path = build_scan(weld, spec)
+        check_path(path, n_checked=4)
+        if pattern is Pattern.SIMPLE:
+            assert path.segments[0].curve.interval == pytest.approx((start, start + span))
+        else:
+            assert path.feet[0] == pytest.approx(start, abs=1e-15)
+            assert path.feet[-1] <= start + span + 1e-12
+            remaining = weld_length(weld, path.feet[-1], start + span)
+            assert remaining < 0.04 + 1e-9
+
+
+def test_simple_full_turn_is_exactly_one_turn():
+    weld = BranchWeld()
+    path = build_scan(weld, ScanSpec(pattern=Pattern.SIMPLE, start_angle=0.3, offset=0.02))
+    assert np.allclose(path.start_point, path.end_point, atol=1e-9)
+    a, b = path.segments[0].curve.interval
+    assert b - a == pytest.approx(2 * np.pi, abs=1e-15)
+    v, _ = ref_offset(weld, Side.RUN, np.array([0.3]), path.start_point[None])
+    assert v[0] == pytest.approx(0.02, abs=1e-9)
+
+
+def test_start_point_is_the_foot_at_the_start_angle():
+    weld = CircumferentialWeld()
+    path = build_scan(weld, ScanSpec(side=Side.BELOW, start_angle=0.7, offset=0.0))
+    assert np.allclose(path.start_point, weld_point(weld, np.array(0.7)), atol=1e-15)
+
+
+@pytest.mark.parametrize("method", [ArcLengthMethod.TAYLOR, ArcLengthMethod.EQUIDISTANT])
+def test_approximate_methods(method):
+    weld = BranchWeld()
+    exact = build_scan(weld, ScanSpec(side=Side.BRANCH))
+    approx = build_scan(weld, ScanSpec(side=Side.BRANCH, method=method))
+    check_path(approx, n_checked=4)
+    n = min(exact.feet.size, approx.feet.size)
+    assert np.max(np.abs(exact.feet[:n] - approx.feet[:n])) > 1e-7
+    gaps = [weld_length(weld, a, b) for a, b in zip(approx.feet[:-1], approx.feet[1:], strict=True)]
+    assert approx.spacing.e_abs == pytest.approx(np.max(np.abs(np.array(gaps) - 0.03)), abs=1e-9)
+
+
+def test_single_foot_meander():
+    path = build_scan(LongitudinalWeld(), ScanSpec(spacing=0.5))
+    assert [s.kind for s in path.segments] == [SegmentKind.SWEEP]
+    check_path(path)
+
+
+# --------------------------------------------------------------------------------------------
+# Bad input
+# --------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "key", "rule"),
+    [
+        ({"offset": -0.001}, "scan.offset", ">= 0"),
+        ({"offset": float("nan")}, "scan.offset", "finite"),
+        ({"offset": "0.01"}, "scan.offset", "number"),
+        ({"sweep_length": 0.0}, "scan.sweep_length", "> 0"),
+        ({"sweep_length": True}, "scan.sweep_length", "number"),
+        ({"spacing": 0.0}, "scan.spacing", "> 0"),
+        ({"spacing": -1.0}, "scan.spacing", "> 0"),
+        ({"resolution": 0.0}, "scan.resolution", "> 0"),
+        (
+            {"resolution": 0.04, "spacing": 0.03, "method": ArcLengthMethod.TAYLOR},
+            "scan.resolution",
+            "must not exceed",
+        ),
+        ({"span": 0.0}, "scan.span", "> 0"),
+        ({"span": -1.0}, "scan.span", "> 0"),
+        ({"start_angle": float("inf")}, "scan.start_angle", "finite"),
+        ({"pattern": "zigzag"}, "scan.pattern", "one of"),
+        ({"side": "left"}, "scan.side", "one of"),
+        ({"spacing_mode": "odd"}, "scan.spacing_mode", "one of"),
+        ({"method": "simpson"}, "scan.arc_length_method", "one of"),
+    ],
+)
+def test_bad_scan_spec(kwargs, key, rule):
+    with pytest.raises(ConfigError, match=key.replace(".", r"\.") + ".*" + rule) as info:
+        ScanSpec(**kwargs)
+    assert info.value.key == key
+
+
+def test_scan_spec_accepts_config_words():
+    spec = ScanSpec(pattern="simple", side="run", spacing_mode="even", method="taylor")
+    assert spec.pattern is Pattern.SIMPLE and spec.side is Side.RUN
+    assert spec.spacing_mode is SpacingMode.EVEN and spec.method is ArcLengthMethod.TAYLOR
+    # N > d is fine when the method does not use N.
+    ScanSpec(resolution=0.05, spacing=0.03)
+
+
+@pytest.mark.parametrize(
+    ("weld", "kwargs", "key", "rule"),
+    [
+        (BranchWeld(), {"side": Side.ABOVE}, "scan.side", "valid sides: 'run', 'branch'"),
+        (CircumferentialWeld(), {"side": Side.RUN}, "scan.side", "'above', 'below'"),
+        (BranchWeld(), {"span": 7.0}, "scan.span", "one turn"),
+        (LongitudinalWeld(), {"span": 0.31}, "scan.span", "seam"),
+        (LongitudinalWeld(), {"start_angle": -0.1, "span": 0.01}, "scan.start_angle", "z_start"),
+        (LongitudinalWeld(), {"start_angle": -0.3}, "scan.start_angle", "z_end"),
+        (BranchWeld(), {"sweep_length": 0.2}, "scan.sweep_length", "side of the run pipe"),
+        (BranchWeld(), {"offset": 0.19}, "scan.offset", "side of the run pipe"),
+        (
+            BranchWeld(),
+            {"offset": 0.19, "pattern": Pattern.SIMPLE},
+            "scan.offset",
+            "side of the run pipe",
+        ),
+        (ElbowWeld(), {"side": Side.ELBOW, "sweep_length": 0.3}, "scan.sweep_length", "bend"),
+        (
+            ElbowWeld(),
+            {"side": Side.ELBOW, "offset": 0.3, "pattern": Pattern.SIMPLE},
+            "scan.offset",
+            "bend",
+        ),
+        (LongitudinalWeld(), {"sweep_length": 1.0}, "scan.sweep_length", "half the circumference"),
+        (LongitudinalWeld(), {"offset": 1.0, "pattern": "simple"}, "scan.offset", "half"),
+    ],
+)
+def test_bad_scan_for_the_weld(weld, kwargs, key, rule):
+    with pytest.raises(ConfigError, match=key.replace(".", r"\.") + ".*" + rule) as info:
+        build_scan(weld, ScanSpec(**kwargs))
+    assert info.value.key == key
+
+
+def test_run_side_sweep_near_the_side_only_where_the_section_is_long():
+    """Near cos u = 0 the section is long: a long sweep is fine on a short span there."""
+    weld = BranchWeld()
+    spec = ScanSpec(sweep_length=0.3, start_angle=np.pi / 2 - 0.05, span=0.1, spacing=0.01)
+    path = build_scan(weld, spec)
+    check_path(path, n_checked=3)
+    with pytest.raises(ConfigError, match=r"scan\.sweep_length"):
+        build_scan(weld, ScanSpec(sweep_length=0.3))
