@@ -131,16 +131,21 @@ def _check_lengths(name: str, s: ArrayLike) -> NDArray[np.float64]:
         arr = np.asarray(s, dtype=float)
     except (TypeError, ValueError):
         raise InputError(f"{name} must be an array of numbers, got {s!r}") from None
+    def where(mask: NDArray[np.bool_]) -> tuple[str, float]:
+        if arr.ndim == 0:
+            return "", float(arr)
+        i = np.unravel_index(int(np.flatnonzero(mask)[0]), arr.shape)
+        return str([int(k) for k in i]), float(arr[i])
+
     bad = ~np.isfinite(arr)
     if np.any(bad):
-        i = np.unravel_index(np.flatnonzero(bad)[0], arr.shape) if arr.ndim else ()
-        raise InputError(f"{name}{list(i) if arr.ndim else ''} = {arr[i]!r} must be finite")
+        at, v = where(bad)
+        raise InputError(f"{name}{at} = {v!r} must be finite")
     neg = arr < 0.0
     if np.any(neg):
-        i = np.unravel_index(np.flatnonzero(neg)[0], arr.shape) if arr.ndim else ()
+        at, v = where(neg)
         raise InputError(
-            f"{name}{list(i) if arr.ndim else ''} = {float(arr[i])!r} m must be >= 0 "
-            "(arc lengths are measured forward from u_start)"
+            f"{name}{at} = {v!r} m must be >= 0 (arc lengths are measured forward from u_start)"
         )
     return arr
 
