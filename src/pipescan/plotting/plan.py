@@ -148,42 +148,57 @@ def _meshes(weld: Any) -> list[tuple[str, Any, Any, Any]]:
     return out
 
 
-def draw_pipes(ax: Axes, weld: Any, *, alpha: float = 0.16, stride: int = 1) -> list[Any]:
-    """Pipes as light, semi-transparent surfaces with a faint wire grid; returns the artists."""
+def draw_pipes(
+    ax: Axes,
+    weld: Any,
+    *,
+    alpha: float = 0.16,
+    counts: tuple[int, int] = (48, 16),
+    clip: bool = False,
+) -> list[Any]:
+    """Pipes as light, semi-transparent surfaces with a faint wire grid; returns the artists.
+
+    ``counts`` caps the facets drawn per mesh (around, along); ``clip`` hides what lies outside
+    the axes' limits (for close-ups).
+    """
     artists = []
     for i, (label, x, y, z) in enumerate(_meshes(weld)):
-        colour = _PIPE_COLOURS[i % len(_PIPE_COLOURS)]
         artists.append(
             ax.plot_surface(
-                x[::stride, ::stride],
-                y[::stride, ::stride],
-                z[::stride, ::stride],
-                color=colour,
+                x,
+                y,
+                z,
+                color=_PIPE_COLOURS[i % len(_PIPE_COLOURS)],
                 alpha=alpha,
                 linewidth=0.2,
                 edgecolor=(0.45, 0.5, 0.6, 0.12),
-                rcount=24,
-                ccount=36,
+                rcount=counts[0],
+                ccount=counts[1],
                 shade=False,
+                axlim_clip=clip,
                 label=None if label.endswith("(continued)") else label,
             )
         )
     return artists
 
 
-def draw_centreline(ax: Axes, weld: Any, *, n: int = 400) -> Any:
-    """The weld centreline over its parameter interval."""
+def draw_centreline(ax: Axes, weld: Any, *, n: int = 400, clip: bool = False) -> Any:
+    """The weld centreline over its parameter interval (``clip``: hidden outside the limits)."""
     curve = weld.centreline
     u0, u1 = curve.interval
     pts = np.asarray(curve.point(np.linspace(u0, u1, n)))
-    (line,) = ax.plot(
-        pts[:, 0], pts[:, 1], pts[:, 2], color="#d62728", lw=2.2, label="weld centreline"
-    )
+    (line,) = ax.plot(*pts.T, color="#d62728", lw=2.2, label="weld centreline", axlim_clip=clip)
     return line
 
 
 def draw_path(
-    ax: Axes, traj: Any, *, lw: float = 1.3, kinds: Sequence[SegmentKind] | None = None
+    ax: Axes,
+    traj: Any,
+    *,
+    lw: float = 1.3,
+    kinds: Sequence[SegmentKind] | None = None,
+    alpha: float = 1.0,
+    clip: bool = False,
 ) -> None:
     """The transducer path, one line per segment coloured by its kind; one legend entry per kind."""
     x = np.asarray(traj.x)
@@ -307,14 +322,17 @@ def draw_singular_varieties(ax: Axes, plan: Plan, z_range: tuple[float, float]) 
         )
 
 
-def _set_equal_3d(ax: Axes, points: NDArray[np.float64], pad: float = 0.04) -> None:
+def _set_equal_3d(
+    ax: Axes, points: NDArray[np.float64], pad: float = 0.04, zoom: float = 1.0
+) -> None:
+    """Limits around ``points`` (k, 3) with one scale on all three axes (equal aspect)."""
     lo, hi = points.min(axis=0), points.max(axis=0)
     span = np.maximum(hi - lo, 1e-6)
     lo, hi = lo - pad * span.max(), hi + pad * span.max()
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
-    ax.set_box_aspect(tuple(hi - lo))
+    ax.set_box_aspect(tuple(hi - lo), zoom=zoom)
 
 
 def _label_3d(ax: Axes) -> None:
@@ -413,18 +431,8 @@ def scene_figure(plan: Plan, *, poses: int = SCENE_POSES) -> Figure:
     lo, hi = scan_region(traj)
     span = max(float((hi - lo).max()), 0.02)
     box_lo, box_hi = lo - 0.15 * span, hi + 0.15 * span
-    for i, (_, mx, my, mz) in enumerate(_meshes(plan.weld)):
-        ax2.plot_surface(
-            mx,
-            my,
-            mz,
-            color=_PIPE_COLOURS[i % len(_PIPE_COLOURS)],
-            alpha=0.22,
-            linewidth=0.2,
-            edgecolor=(0.45, 0.5, 0.6, 0.3),
-            shade=False,
-            axlim_clip=True,
-        )
+    for artist in draw_pipes(ax2, plan.weld, alpha=0.22, counts=(145, 25), clip=True):
+        artist.set_label(None)
     curve = plan.weld.centreline
     u0, u1 = curve.interval
     cl = np.asarray(curve.point(np.linspace(u0, u1, 2000)))
