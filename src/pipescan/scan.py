@@ -221,17 +221,22 @@ class _SweepCoordinates:
 
 @dataclass(frozen=True)
 class _AlongCoordinates:
-    """``u`` = weld arc length from the first foot to the current weld parameter, ``v`` fixed."""
+    """``u`` = weld arc length from the first foot to the current weld parameter, ``v`` fixed.
+
+    Measured as ``u_base`` (the arc length to the weld parameter ``base``, where the segment
+    starts) plus the arc length from ``base``, so that only the segment's own stretch of the
+    weld is integrated.
+    """
 
     weld: Weld
-    first: float
+    base: float
+    u_base: float
     v: float
 
     def __call__(self, param: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         p = np.asarray(param, dtype=float)
-        return np.asarray(self.weld.weld_arc_length(self.first, p), dtype=float), np.full(
-            p.shape, self.v
-        )
+        u = self.u_base + np.asarray(self.weld.weld_arc_length(self.base, p), dtype=float)
+        return u, np.full(p.shape, self.v)
 
 
 def segment_length(curve: Curve) -> float:
@@ -284,7 +289,7 @@ def _simple(weld: Weld, spec: ScanSpec, side: Side, start: float, span: float) -
         curve=curve,
         length=segment_length(curve),
         surface=weld.surface(side),
-        coordinates=_AlongCoordinates(weld, start, c),
+        coordinates=_AlongCoordinates(weld, start, 0.0, c),
         index=0,
     )
     feet = np.zeros(0)
@@ -336,7 +341,9 @@ def _meander(
                     curve=curve,
                     length=segment_length(curve),
                     surface=surface,
-                    coordinates=_AlongCoordinates(weld, float(feet[0]), v_idx),
+                    coordinates=_AlongCoordinates(
+                        weld, float(feet[k - 1]), float(u_feet[k - 1]), v_idx
+                    ),
                     index=k,
                 )
             )

@@ -1105,11 +1105,21 @@ class BranchWeld(_WeldBase):
         return np.array([-math.sin(self.gamma), math.cos(self.gamma), 0.0])
 
     def weld_arc_length(self, w0: float, w: ArrayLike) -> NDArray[np.float64]:
-        """Arc length along the centreline from ``w0`` to ``w`` [m] (numeric, exact)."""
+        """Arc length along the centreline from ``w0`` to ``w`` [m] (numeric, exact).
+
+        Integrates between consecutive sorted parameters and sums, so a long batch of
+        parameters costs one short quadrature each.
+        """
         from pipescan.arclength import arc_length
 
         w = np.asarray(w, dtype=float)
-        return np.asarray(arc_length(self.centreline, np.full_like(w, w0), w), dtype=float)
+        flat = np.append(w.ravel(), float(w0))
+        order = np.argsort(flat, kind="stable")
+        knots = flat[order]
+        pieces = np.asarray(arc_length(self.centreline, knots[:-1], knots[1:]), dtype=float)
+        cum = np.empty(knots.size)
+        cum[order] = np.concatenate([[0.0], np.cumsum(pieces)])
+        return (cum[:-1] - cum[-1]).reshape(w.shape)
 
     def surface(self, side: Side) -> CylinderSurface:
         if self.check_side(side) is Side.BRANCH:
@@ -1196,18 +1206,12 @@ class BranchWeld(_WeldBase):
             return ShiftedCurve(self.centreline, v * Z0, w0, w1)
         self.check_extent(s, v, w0, w1, "scan.offset")
         c, sn = math.cos(self.gamma), math.sin(self.gamma)
-        frame = dict(
-            radius=self.r2,
-            origin=np.array([0.0, 0.0, self.z0k]),
-            axis=self.run_axis,
-            e1=np.array([c, sn, 0.0]),
-            e2=Z0.copy(),
-        )
+        origin, e1 = np.array([0.0, 0.0, self.z0k]), np.array([c, sn, 0.0])
         n = max(8, math.ceil((w1 - w0) / 0.05) + 1)
         while True:
             nodes = np.linspace(w0, w1, n)
             t, b = self._cylinder_coords(nodes, self.section_radius(nodes, np.full(n, v)))
-            curve = CylinderSplineCurve(nodes=nodes, t_nodes=t, b_nodes=b, **frame)
+            curve = CylinderSplineCurve(self.r2, origin, self.run_axis, e1, Z0.copy(), nodes, t, b)
             mid = 0.5 * (nodes[1:] + nodes[:-1])
             exact = self.section_point(mid, self.section_radius(mid, np.full(mid.shape, v)))
             err = float(np.max(np.linalg.norm(curve.point(mid) - exact, axis=-1)))
