@@ -29,6 +29,7 @@ import ruckig
 from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import InputError, LimitError
+from pipescan.manipulator import JOINT_NAMES
 
 __all__ = ["MotionProfile", "path_profile", "joint_move", "check_limit"]
 
@@ -38,7 +39,9 @@ __all__ = ["MotionProfile", "path_profile", "joint_move", "check_limit"]
 _RETRY_SCALES = (1.0, 1.0 - 1e-9, 1.0 - 1e-7, 1.0 - 1e-5)
 
 
-def check_limit(name: str, value: ArrayLike, size: int | None = None) -> NDArray[np.float64]:
+def check_limit(
+    name: str, value: ArrayLike, size: int | None = None, labels: Sequence[str] | None = None
+) -> NDArray[np.float64]:
     """Validate a motion limit: finite and > 0, of ``size`` values if given.
 
     Parameters
@@ -48,6 +51,8 @@ def check_limit(name: str, value: ArrayLike, size: int | None = None) -> NDArray
     value : float or array_like
     size : int, optional
         Number of values required (one per degree of freedom).
+    labels : sequence of str, optional
+        Names of the values for the message (e.g. the joint names); default their indices.
 
     Returns
     -------
@@ -65,7 +70,8 @@ def check_limit(name: str, value: ArrayLike, size: int | None = None) -> NDArray
     if np.any(bad):
         if arr.ndim:
             i = int(np.flatnonzero(bad)[0])
-            raise LimitError(f"{name}[{i}] = {arr[i]!r}: must be a finite number > 0")
+            label = labels[i] if labels is not None else i
+            raise LimitError(f"{name}[{label}] = {float(arr[i])!r}: must be a finite number > 0")
         raise LimitError(f"{name} = {float(arr)!r}: must be a finite number > 0")
     return arr
 
@@ -372,7 +378,8 @@ def joint_move(
     Raises
     ------
     LimitError
-        If a limit is not finite and > 0 (the message names ``limits.<field>[joint]``).
+        If a limit is not finite and > 0 (the message names ``limits.<field>[joint]``, with
+        the joint names of :mod:`pipescan.manipulator` when there are four).
     InputError
         If ``start`` or ``target`` is not finite or their shapes differ.
     """
@@ -383,7 +390,8 @@ def joint_move(
             f"joint move needs two finite configurations of one shape, got {start!r}, {target!r}"
         )
     dof = a.shape[0]
-    vel = check_limit("limits.velocity", velocity, dof)
-    acc = check_limit("limits.acceleration", acceleration, dof)
-    jrk = check_limit("limits.jerk", jerk, dof)
+    labels = JOINT_NAMES if dof == len(JOINT_NAMES) else None
+    vel = check_limit("limits.velocity", velocity, dof, labels)
+    acc = check_limit("limits.acceleration", acceleration, dof, labels)
+    jrk = check_limit("limits.jerk", jerk, dof, labels)
     return _from_ruckig(a, b, vel, acc, jrk, "joint move")

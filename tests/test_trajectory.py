@@ -1,0 +1,266 @@
+"""The timed trajectory, for every weld type, both patterns and both sides.
+
+Every reference is independent of the code under test: the direct model for the joint samples,
+finite differences of the CSV's columns for the rates, the part surface for the positions,
+scipy quadrature of the weld centreline for the sweep spacing, the profile's closed form for
+the cruise speed.
+"""
+
+from __future__ import annotations
+
+import functools
+import io
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from pipescan.config import config_from_dict
+from pipescan.export import CSV_COLUMNS, write_trajectory_csv
+from pipescan.planner import plan_scan
+from pipescan.segments import SegmentKind
+from pipescan.trajectory import KIND_CODES
+
+SPANS = {"circumferential": 0.2, "longitudinal": 0.08, "elbow": 0.2, "branch": 0.2}
+SIDES = {
+    "circumferential": ("above", "below"),
+    "longitudinal": ("ccw", "cw"),
+    "elbow": ("pipe", "elbow"),
+    "branch": ("run", "branch"),
+}
+CASES = [(w, side, pat) for w, ss in SIDES.items() for side in ss for pat in ("simple", "meander")]
+SPEED, ACCEL, JERK, TS = 0.03, 0.2, 1.5, 0.01
+OFFSET, SWEEP = 0.01, 0.03
+
+
+@functools.cache
+def planned(weld: str, side: str, pattern: str):
+    cfg = config_from_dict(
+        {
+            "weld": {"type": weld},
+            "scan": {
+                "side": side,
+                "pattern": pattern,
+                "span": SPANS[weld],
+                "offset": OFFSET,
+                "sweep_length": SWEEP,
+                "spacing": 0.03,
+            },
+            "motion": {"speed": SPEED, "acceleration": ACCEL, "jerk": JERK, "sample_time": TS},
+        }  # fmt: skip
+    )
+    return plan_scan(cfg)
+
+
+@functools.cache
+def csv_table(weld: str, side: str, pattern: str) -> dict[str, np.ndarray]:
+    """The plan's CSV, written and read back column by column (u, v empty -> NaN)."""
+    plan = planned(weld, side, pattern)
+    with tempfile.TemporaryDirectory() as d:
+        path = write_trajectory_csv(plan.trajectory, Path(d) / "trajectory.csv")
+        text = path.read_text()
+    lines = text.splitlines()
+    assert lines[0] == ",".join(CSV_COLUMNS)
+    words = [ln.split(",", 3)[2] for ln in lines[1:]]
+    body = "\n".join(ln.replace(f",{w},", ",0,", 1) for ln, w in zip(lines[1:], words, strict=True))
+    data = np.genfromtxt(io.StringIO(body), delimiter=",", missing_values="", filling_values=np.nan)
+    table = {name: data[:, i] for i, name in enumerate(CSV_COLUMNS)}
+    table["kind"] = np.array(words)
+    return table
+
+
+def cols(table, names):
+    return np.stack([table[n] for n in names], axis=-1)
+
+
+X = ["x", "y", "z", "phi"]
+DX = ["dx", "dy", "dz", "dphi"]
+DDX = ["ddx", "ddy", "ddz", "ddphi"]
+Q = ["q1", "q2", "q3", "q4"]
+DQ = ["dq1", "dq2", "dq3", "dq4"]
+DDQ = ["ddq1", "ddq2", "ddq3", "ddq4"]
+
+
+@pytest.mark.parametrize("weld, side, pattern", CASES)
+def test_forward_model_of_joint_samples_reproduces_task_samples(weld, side, pattern):
+    plan = planned(weld, side, pattern)
+    tr = plan.trajectory
+    x_fk = plan.manipulator.forward(tr.q)
+    np.testing.assert_allclose(x_fk[:, :3], tr.x[:, :3], atol=1e-9, rtol=0)
+    np.testing.assert_allclose(x_fk[:, 3], tr.x[:, 3], atol=1e-9, rtol=0)  # phi, unwrapped
+    dx_fk = plan.manipulator.task_velocity(tr.q, tr.dq)
+    np.testing.assert_allclose(dx_fk, tr.dx, atol=1e-9, rtol=0)
+
+
+def _interior(table, width=1):
+    """Samples whose neighbours within ``width`` lie in the same segment."""
+    seg = table["segment"]
+    ok = np.ones(seg.shape, bool)
+    for k in range(1, width + 1):
+        ok[k:] &= seg[k:] == seg[:-k]
+        ok[:-k] &= seg[:-k] == seg[k:]
+    ok[:width] = ok[-width:] = False
+    return ok
+
+
+@pytest.mark.parametrize("weld, side, pattern", CASES)
+@pytest.mark.parametrize("space", ["task", "joint"])
+def test_finite_differences_of_csv_reproduce_rates(weld, side, pattern, space):
+    table = csv_table(weld, side, pattern)
+    names = (X, DX, DDX) if space == "task" else (Q, DQ, DDQ)
+    p, v, a = (cols(table, n) for n in names)
+    h = TS
+    inner = _interior(table)[1:-1]
+    fd_v = (p[2:] - p[:-2]) / (2 * h)
+    fd_a = (v[2:] - v[:-2]) / (2 * h)
+    # Bound the third derivative from the data itself: jerk ~ max |a[k+1] - a[k]| / h.
+    jerk = np.max(np.abs(np.diff(a, axis=0)) / h, axis=0)
+    # Central differences: |fd_v - v| <= jerk h^2 / 6; |fd_a - a| <= jerk h / 2 where the
+    # jerk jumps; 12 printed digits add |p| 1e-12 / h. Factor 2 for the estimate of jerk.
+    tol_v = 2 * jerk * h * h / 6 + 1e-11 * (1 + np.abs(p).max(axis=0)) / h
+    tol_a = 2 * jerk * h / 2 + 1e-11 * (1 + np.abs(v).max(axis=0)) / h
+    err_v = np.abs(fd_v - v[1:-1])[inner]
+    err_a = np.abs(fd_a - a[1:-1])[inner]
+    assert np.all(err_v <= tol_v), (err_v.max(axis=0), tol_v)
+    assert np.all(err_a <= tol_a), (err_a.max(axis=0), tol_a)
+    # and the rates are not trivially zero
+    assert np.max(np.abs(v)) > 1e-3
+
+
+@pytest.mark.parametrize("weld, side, pattern", CASES)
+def test_speed_along_path_is_configured_speed_in_cruise_and_within_limits(weld, side, pattern):
+    plan = planned(weld, side, pattern)
+    tr = plan.trajectory
+    scan_kinds = {KIND_CODES.index(k) for k in (SegmentKind.SWEEP, SegmentKind.PATH)}
+    speed = np.linalg.norm(tr.dx[:, :3], axis=1)
+    for i, kind in enumerate(tr.kinds):
+        if kind not in (SegmentKind.SWEEP, SegmentKind.PATH, SegmentKind.INDEX):
+            continue
+        sel = tr.segment == i
+        if not np.any(sel):
+            continue
+        assert np.all(speed[sel] <= SPEED * (1 + 1e-9))
+        if KIND_CODES.index(kind) in scan_kinds:
+            # v >= a^2/j: cruise lasts T - 2 (v/a + a/j) (closed form of the profile)
+            length = tr.segment_length[i]
+            cruise_time = length / SPEED - (SPEED / ACCEL + ACCEL / JERK)
+            at_speed = np.abs(speed[sel] - SPEED) < 1e-9
+            assert at_speed.sum() * TS == pytest.approx(cruise_time, abs=2.5 * TS)
+    # path acceleration and jerk along the path: from the s column by differences
+    for i in range(tr.segments):
+        sel = tr.segment == i
+        kind = tr.kinds[i]
+        if kind in (SegmentKind.APPROACH, SegmentKind.RETRACT) or sel.sum() < 3:
+            continue
+        s = tr.s[sel]
+        assert np.all(np.diff(s) / TS <= SPEED * (1 + 1e-9))
+        acc = np.diff(s, 2) / TS**2
+        assert np.all(np.abs(acc) <= ACCEL * (1 + 1e-6))
+
+
+@pytest.mark.parametrize("weld, side, pattern", CASES)
+def test_joint_rates_within_limits_and_report_passes(weld, side, pattern):
+    plan = planned(weld, side, pattern)
+    tr = plan.trajectory
+    lim = plan.manipulator.limits
+    assert np.all(np.abs(tr.dq) <= np.asarray(lim.velocity) * (1 + 1e-9))
+    assert np.all(np.abs(tr.ddq) <= np.asarray(lim.acceleration) * (1 + 1e-9))
+    dddq = np.diff(tr.ddq, axis=0) / TS
+    assert np.all(np.abs(dddq) <= np.asarray(lim.jerk) * (1 + 1e-9))
+    assert np.all(tr.q >= np.asarray(lim.position_min)) and np.all(
+        tr.q <= np.asarray(lim.position_max)
+    )
+    assert plan.report.ok, [v.message for v in plan.report.violations]
+
+
+@pytest.mark.parametrize("weld, side, pattern", CASES)
+def test_grid_rest_to_rest_home_and_continuity(weld, side, pattern):
+    plan = planned(weld, side, pattern)
+    tr = plan.trajectory
+    k = np.arange(len(tr))
+    np.testing.assert_allclose(tr.t, k * TS, rtol=0, atol=1e-12)
+    assert np.all(np.diff(tr.t) > 0)
+    assert tr.t[-1] >= tr.duration - 1e-9 and tr.t[-1] < tr.duration + TS
+    home = np.asarray(plan.config.motion.home)
+    np.testing.assert_array_equal(tr.q[0], home)
+    np.testing.assert_array_equal(tr.q[-1], home)
+    np.testing.assert_array_equal(tr.dq[-1], 0.0)
+    np.testing.assert_array_equal(tr.ddq[-1], 0.0)
+    # segment indices non-decreasing, each sample in the segment running at its time
+    assert np.all(np.diff(tr.segment) >= 0)
+    starts = tr.segment_start[tr.segment]
+    ends = starts + tr.segment_duration[tr.segment]
+    body = tr.segment < tr.segments - 1
+    assert np.all(tr.t[body] >= starts[body] - 1e-9) and np.all(tr.t[body] < ends[body] + 1e-9)
+    # continuity: no joint or phi step larger than the speed limit allows
+    vmax = np.asarray(plan.manipulator.limits.velocity)
+    assert np.all(np.abs(np.diff(tr.q, axis=0)) <= vmax * TS * (1 + 1e-6))
+    assert np.max(np.abs(np.diff(tr.x[:, 3]))) < 0.1
+    # kinds: approach first, retract last, scan kinds in between
+    assert tr.kinds[0] is SegmentKind.APPROACH and tr.kinds[1] is SegmentKind.APPROACH
+    assert tr.kinds[-1] is SegmentKind.RETRACT and tr.kinds[-2] is SegmentKind.RETRACT
+    np.testing.assert_array_equal(tr.kind, [KIND_CODES.index(tr.kinds[s]) for s in tr.segment])
+    with pytest.raises(ValueError):
+        tr.q[0, 0] = 1.0
+
+
+@pytest.mark.parametrize("weld, side, pattern", CASES)
+def test_scan_samples_on_surface_with_weld_coordinates(weld, side, pattern):
+    plan = planned(weld, side, pattern)
+    tr = plan.trajectory
+    surface = plan.weld.surface(plan.path.side)
+    scan = np.isin(tr.kind, [KIND_CODES.index(k) for k in
+                             (SegmentKind.SWEEP, SegmentKind.INDEX, SegmentKind.PATH)])  # fmt: skip
+    np.testing.assert_allclose(surface.distance(tr.x[scan, :3]), 0.0, atol=1e-6)
+    assert np.all(np.isfinite(tr.u[scan])) and np.all(np.isfinite(tr.v[scan]))
+    assert np.all(np.isnan(tr.u[~scan])) and np.all(np.isnan(tr.v[~scan]))
+    assert np.all(tr.v[scan] >= OFFSET - 1e-9)
+    assert np.all(tr.v[scan] <= OFFSET + SWEEP + 1e-9)
+    sweep_code = KIND_CODES.index(SegmentKind.SWEEP)
+    if pattern == "simple":
+        np.testing.assert_allclose(tr.v[scan], OFFSET, atol=1e-9)
+        return
+    # on sweeps v runs from c to c + L (or back) with the distance s travelled
+    feet_u = []
+    for i, kind in enumerate(tr.kinds):
+        sel = tr.segment == i
+        if kind is not SegmentKind.SWEEP or not np.any(sel):
+            continue
+        n_sweep = sum(1 for k in tr.kinds[:i] if k is SegmentKind.SWEEP)
+        expect = OFFSET + tr.s[sel] if n_sweep % 2 == 0 else OFFSET + SWEEP - tr.s[sel]
+        np.testing.assert_allclose(tr.v[sel], expect, atol=1e-9)
+        assert np.ptp(tr.u[sel]) < 1e-12
+        feet_u.append(tr.u[sel][0])
+    assert np.all(tr.kind[tr.kind == sweep_code] == sweep_code)
+    # feet d apart along the weld centreline: the test's own quadrature of |Phi'|
+    feet = plan.path.feet
+    curve = plan.weld.centreline
+    gaps = [
+        quad(lambda w: float(np.linalg.norm(curve.d1(w))), a, b, epsabs=1e-14, epsrel=1e-13)[0]
+        for a, b in zip(feet[:-1], feet[1:], strict=True)
+    ]
+    np.testing.assert_allclose(gaps, 0.03, atol=1e-9)
+    np.testing.assert_allclose(np.diff(feet_u), 0.03, atol=1e-9)
+
+
+@pytest.mark.parametrize("weld, side, pattern", [CASES[0], CASES[-1], ("branch", "run", "meander")])
+def test_tilt_is_angle_between_axis_and_normal(weld, side, pattern):
+    plan = planned(weld, side, pattern)
+    tr = plan.trajectory
+    surface = plan.weld.surface(plan.path.side)
+    scan = np.isfinite(tr.u)
+    q = tr.q[scan]
+    phi = q[:, 1] + q[:, 3] + plan.manipulator.design.phik
+    axis = np.stack(
+        [np.cos(q[:, 0]) * np.cos(phi), np.sin(q[:, 0]) * np.cos(phi), -np.sin(phi)], axis=1
+    )
+    n = surface.inward_normal(tr.x[scan, :3])
+    ref = np.arccos(np.clip(np.sum(axis * n, axis=1), -1, 1))
+    np.testing.assert_allclose(tr.tilt[scan], ref, atol=1e-7)
+    # the orientation rule leaves no tilt inside the arm plane: n's arm-plane part is along x_e
+    arm = np.stack([np.cos(q[:, 0]), np.sin(q[:, 0]), np.zeros(len(q))], axis=1)
+    n_r = np.sum(n * arm, axis=1)
+    rule = np.arctan2(-n[:, 2], n_r)
+    np.testing.assert_allclose(np.angle(np.exp(1j * (rule - phi))), 0.0, atol=1e-9)
