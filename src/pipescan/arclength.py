@@ -63,6 +63,7 @@ _TABLE_MAX_PANELS = 400_000
 _TABLE_MIN_PANELS = 128  # before refinement; finer panels give better Newton starting points
 _AL_MAX_PANELS = 1024  # per interval in arc_length before the locally adaptive fallback
 _MAX_TAYLOR_STEPS = 2_000_000
+_END_SLACK = 1e-9  # relative overshoot of an open curve's end that is clipped, not refused
 _MAX_FEET = 1_000_000
 
 
@@ -131,6 +132,7 @@ def _check_lengths(name: str, s: ArrayLike) -> NDArray[np.float64]:
         arr = np.asarray(s, dtype=float)
     except (TypeError, ValueError):
         raise InputError(f"{name} must be an array of numbers, got {s!r}") from None
+
     def where(mask: NDArray[np.bool_]) -> tuple[str, float]:
         if arr.ndim == 0:
             return "", float(arr)
@@ -441,9 +443,9 @@ def _taylor_increment(curve: Curve, u: NDArray[np.float64], step: NDArray[np.flo
     """One step of eq. 25: ``Delta u = step/|Phi'| - (Phi'.Phi'') step^2 / (2 |Phi'|^4)``."""
     d1 = curve.d1(u)
     d2 = curve.d2(u)
-    g2 = np.einsum("...i,...i->...", d1, d1)
+    g2 = (d1 * d1).sum(axis=-1)
     g = np.sqrt(g2)
-    dot = np.einsum("...i,...i->...", d1, d2)
+    dot = (d1 * d2).sum(axis=-1)
     return (step - dot / (2.0 * g2 * g) * step * step) / g
 
 
@@ -489,7 +491,8 @@ def _remaining_length(curve: Curve, u_start: float) -> float:
 
 
 def _check_targets_fit(name: str, s: NDArray[np.float64], remaining: float) -> None:
-    over = s > remaining * (1 + 1e-12) + 1e-15
+    # A little slack absorbs lengths computed by another (less accurate) quadrature.
+    over = s > remaining * (1 + _END_SLACK) + 1e-15
     if np.any(over):
         i = np.flatnonzero(over.ravel())[0]
         raise InputError(
@@ -516,7 +519,8 @@ def parameter_at_arc_length(
         (wrapped; the result continues from ``u_start``, without a jump of a period).
     s : array_like, any shape [m]
         Arc lengths ``>= 0`` measured forward from ``u_start``. On an open curve, at most the
-        length remaining to the end of the interval; on a closed curve any number of turns.
+        length remaining to the end of the interval (an overshoot of up to 1e-9 of it is taken
+        as the end); on a closed curve any number of turns.
     method : ArcLengthMethod, optional
         ``EXACT`` (default), ``TAYLOR`` (needs ``resolution``) or ``EQUIDISTANT``.
     resolution : float, optional
