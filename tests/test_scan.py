@@ -10,6 +10,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from test_welds import (
     CASES,
     case_id,
@@ -304,3 +306,49 @@ def test_run_side_sweep_near_the_side_only_where_the_section_is_long():
     check_path(path, n_checked=3)
     with pytest.raises(ConfigError, match=r"scan\.sweep_length"):
         build_scan(weld, ScanSpec(sweep_length=0.3))
+
+
+PROPERTY_CASES = [
+    (BranchWeld(), Side.RUN),
+    (BranchWeld(gamma=-0.6), Side.BRANCH),
+    (ElbowWeld(bend_azimuth=1.0), Side.ELBOW),
+    (CircumferentialWeld(), Side.BELOW),
+    (LongitudinalWeld(), Side.CW),
+]
+
+
+@settings(max_examples=30, deadline=None, derandomize=True)
+@given(
+    case=st.sampled_from(PROPERTY_CASES),
+    pattern=st.sampled_from(list(Pattern)),
+    mode=st.sampled_from(list(SpacingMode)),
+    c=st.floats(0.0, 0.05),
+    length=st.floats(0.005, 0.08),
+    d=st.floats(0.01, 0.2),
+    start=st.floats(0.0, 1.0),
+    span=st.floats(0.05, 1.0),
+)
+def test_random_scans_keep_their_properties(case, pattern, mode, c, length, d, start, span):
+    weld, side = case
+    if isinstance(weld, LongitudinalWeld):
+        start_v = weld.z_start + 0.9 * start * weld.length
+        span_v = span * (weld.z_end - start_v)
+    else:
+        start_v, span_v = 8.0 * start - 4.0, span * 2 * np.pi
+    spec = ScanSpec(
+        pattern=pattern,
+        side=side,
+        offset=c,
+        sweep_length=length,
+        spacing=d,
+        start_angle=start_v,
+        span=span_v,
+        spacing_mode=mode,
+    )
+    try:
+        path = build_scan(weld, spec)
+    except ConfigError as exc:  # only a scan leaving the part may be refused here
+        assert exc.key in ("scan.offset", "scan.sweep_length")
+        assert isinstance(weld, BranchWeld | ElbowWeld) and side in (Side.RUN, Side.ELBOW)
+        return
+    check_path(path, n_checked=3)

@@ -585,3 +585,25 @@ def test_branch_run_sweep_property(foot, v0, length):
     assert np.max(np.abs(ref_distance(weld, Side.RUN, p))) <= 1e-9
     v_ref, off = ref_offset(weld, Side.RUN, np.full(2, foot), p[[0, -1]])
     assert np.allclose(v_ref, [v0, v0 + length], atol=1e-9) and np.max(off) <= 1e-9
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: ElbowWeld(bend_azimuth=0.4).offset_curve(Side.ELBOW, 0.05, 0.2, 3.0),
+        lambda: BranchWeld().offset_curve(Side.RUN, 0.05, 0.2, 3.0),
+        lambda: BranchWeld().offset_curve(Side.BRANCH, 0.05, 0.2, 3.0),
+        lambda: LongitudinalWeld().offset_curve(Side.CW, 0.05, -0.5, -0.4),
+        lambda: BranchWeld().sweep(Side.RUN, 0.5, 0.06, 0.01).curve,
+    ],
+)
+@pytest.mark.parametrize("shape", [(), (5,), (2, 3, 4)])
+def test_curves_batch_equals_loop(make, shape):
+    curve = make()
+    a, b = curve.interval
+    u = np.random.default_rng(5).uniform(a, b, size=shape)
+    for f in (curve.point, curve.d1, curve.d2):
+        got = f(u)
+        assert got.shape == shape + (3,)
+        loop = np.array([f(x) for x in np.ravel(u)]).reshape(shape + (3,))
+        assert np.allclose(got, loop, rtol=0, atol=1e-15)
