@@ -583,39 +583,74 @@ def _oriented(
 
 @runtime_checkable
 class Weld(Protocol):
-    """What every weld type offers (see the module docstring)."""
+    """What every weld type offers (see the module docstring and ``docs/welds.md``).
+
+    Attributes
+    ----------
+    weld_type : str
+        The config's ``weld.type`` word.
+    sides : tuple of Side
+        The sides a scan may take; the first is the default.
+    """
 
     weld_type: ClassVar[str]
     sides: ClassVar[tuple[Side, ...]]
 
     @property
-    def centreline(self) -> Curve: ...
+    def centreline(self) -> Curve:
+        """The weld centreline; its parameter is the weld parameter ``w``."""
+        ...
 
     @property
-    def closed(self) -> bool: ...
+    def closed(self) -> bool:
+        """Whether the weld is a closed loop (weld parameter periodic with period ``2 pi``)."""
+        ...
 
     @property
-    def default_start(self) -> float: ...
+    def default_start(self) -> float:
+        """Weld parameter of the first foot when ``scan.start_angle`` is not given."""
+        ...
 
-    def max_span(self, start: float) -> float: ...
+    def max_span(self, start: float) -> float:
+        """Largest ``scan.span`` from ``start``: one turn [rad], or the rest of the seam [m]."""
+        ...
 
-    def check_side(self, side: Side | str) -> Side: ...
+    def check_side(self, side: Side | str) -> Side:
+        """The :class:`Side` named by ``side``, else ``ConfigError('scan.side')``."""
+        ...
 
-    def check_start(self, start: float) -> None: ...
+    def check_start(self, start: float) -> None:
+        """``ConfigError('scan.start_angle')`` if ``start`` is not a weld parameter on the weld."""
+        ...
 
-    def weld_arc_length(self, w0: float, w: ArrayLike) -> NDArray[np.float64]: ...
+    def weld_arc_length(self, w0: float, w: ArrayLike) -> NDArray[np.float64]:
+        """Arc length along the centreline from ``w0`` to each ``w``, shape ``w.shape`` [m]."""
+        ...
 
-    def surface(self, side: Side) -> CylinderSurface | TorusSurface: ...
+    def surface(self, side: Side) -> CylinderSurface | TorusSurface:
+        """The part surface on ``side`` (signed distance, inward normal)."""
+        ...
 
-    def sweep(self, side: Side, foot: float, v0: float, v1: float) -> Sweep: ...
+    def sweep(self, side: Side, foot: float, v0: float, v1: float) -> Sweep:
+        """Sweep curve at weld parameter ``foot`` from offset ``v0`` to ``v1`` [m], with its
+        parameter-to-offset map; ``v0 > v1`` runs back towards the weld."""
+        ...
 
-    def sweep_curve(self, side: Side, foot: float, v0: float, v1: float) -> Curve: ...
+    def sweep_curve(self, side: Side, foot: float, v0: float, v1: float) -> Curve:
+        """``sweep(side, foot, v0, v1).curve``."""
+        ...
 
-    def offset_curve(self, side: Side, v: float, w0: float, w1: float) -> Curve: ...
+    def offset_curve(self, side: Side, v: float, w0: float, w1: float) -> Curve:
+        """Points at offset ``v`` [m] for weld parameters ``w0 <= w <= w1`` (parameter ``w``)."""
+        ...
 
-    def check_extent(self, side: Side, v: float, w0: float, w1: float, key: str) -> None: ...
+    def check_extent(self, side: Side, v: float, w0: float, w1: float, key: str) -> None:
+        """``ConfigError(key)`` if offset ``v`` leaves the part somewhere in ``[w0, w1]``."""
+        ...
 
-    def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]: ...
+    def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]:
+        """Grids ``(label, X, Y, Z)`` of the pipes near the weld (``extent`` [m]) for plotting."""
+        ...
 
 
 class _WeldBase:
@@ -740,6 +775,8 @@ class CircumferentialWeld(_WeldBase):
         return _circle_z(self.radius, self.z_weld + sign * float(v), w0, w1)
 
     def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]:
+        if side is not None:
+            side = self.check_side(side)
         lo = self.z_weld - extent if side in (None, Side.BELOW) else self.z_weld
         hi = self.z_weld + extent if side in (None, Side.ABOVE) else self.z_weld
         return [_cylinder_mesh("pipe", self.radius, lo, hi)]
@@ -853,6 +890,8 @@ class LongitudinalWeld(_WeldBase):
         return AxialLine(self.radius * math.cos(a), self.radius * math.sin(a), w0, w1)
 
     def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]:
+        if side is not None:
+            side = self.check_side(side)
         return [_cylinder_mesh("pipe", self.radius, self.z_start - extent, self.z_end + extent)]
 
 
@@ -987,6 +1026,8 @@ class ElbowWeld(_WeldBase):
         return TorusOffsetCurve(self.torus, float(v), self.alpha_shift, w0, w1)
 
     def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]:
+        if side is not None:
+            side = self.check_side(side)
         out: list[Mesh] = []
         if side in (None, Side.PIPE):
             out.append(_cylinder_mesh("pipe", self.radius, self.z_weld, self.z_weld + extent))
@@ -1227,6 +1268,8 @@ class BranchWeld(_WeldBase):
         return _stack(r * np.cos(a), r * np.sin(a), z)
 
     def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]:
+        if side is not None:
+            side = self.check_side(side)
         out: list[Mesh] = []
         if side in (None, Side.BRANCH):
             a = np.linspace(0.0, TWO_PI, 145)
