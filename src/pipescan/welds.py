@@ -1066,7 +1066,7 @@ def _section_radius_at(
         df = a * np.sqrt(1.0 - m * np.sin(psi) ** 2)
         step = -f / df
         psi = np.minimum(psi + step, 0.5 * np.pi)
-        if np.all(np.abs(step) <= 1e-16 * np.maximum(1.0, np.abs(psi))):
+        if np.all(np.abs(step) <= 1e-14 * np.abs(psi)):  # quadratic: next step ~1e-28
             break
     return np.where(straight, r1 + s, a * np.sin(psi))
 
