@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields
 from enum import StrEnum
-from typing import Literal, overload
+from typing import Any, Literal, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -136,9 +136,9 @@ def _as_batch(name: str, value: ArrayLike, components: tuple[str, ...]) -> Float
     return arr
 
 
-def _check_branch(branch: object) -> tuple[int, int]:
+def _check_branch(branch: Any) -> tuple[int, int]:
     try:
-        sv, sd = branch  # type: ignore[misc]
+        sv, sd = tuple(branch)
     except (TypeError, ValueError):
         raise InputError(f"branch = {branch!r}: must be a pair (sV, sd) of +1 or -1") from None
     if sv not in (1, -1) or sd not in (1, -1):
@@ -400,7 +400,7 @@ def _snap_near(q: FloatArray, near: ArrayLike | None) -> FloatArray:
 
 def _inverse_core(
     design: Design, x: FloatArray, sv: int, sd: int, tol: float, raise_errors: bool
-) -> tuple[FloatArray, FloatArray | None]:
+) -> tuple[FloatArray, NDArray[np.bool_] | None]:
     """Branch ``(sv, sd)`` of the inverse; returns ``(q, ok)`` (``ok`` None when all are ok)."""
     X, Y, Z, phi = x[..., 0], x[..., 1], x[..., 2], x[..., 3]
     zk = design.zk
@@ -455,6 +455,16 @@ def inverse(
     singular_tol: float = ...,
     on_error: Literal["mask", OnError.MASK],
 ) -> tuple[FloatArray, NDArray[np.bool_]]: ...
+@overload
+def inverse(
+    design: Design,
+    x: ArrayLike,
+    *,
+    branch: tuple[int, int] = ...,
+    near: ArrayLike | None = ...,
+    singular_tol: float = ...,
+    on_error: str | OnError = ...,
+) -> FloatArray | tuple[FloatArray, NDArray[np.bool_]]: ...
 def inverse(
     design: Design,
     x: ArrayLike,
@@ -507,14 +517,14 @@ def inverse(
     tol = _check_tol(singular_tol)
     mode = _check_on_error(on_error)
     xa = _as_batch("x", x, TASK_NAMES)
-    q, ok = _inverse_core(design, xa, sv, sd, tol, mode is OnError.RAISE)
+    q, ok_or_none = _inverse_core(design, xa, sv, sd, tol, mode is OnError.RAISE)
     _snap_near(q, near)
     if mode is OnError.MASK:
-        return q, (np.ones(xa.shape[:-1], dtype=bool) if ok is None else ok)
+        return q, (np.ones(xa.shape[:-1], dtype=bool) if ok_or_none is None else ok_or_none)
     return q
 
 
-def _check_on_error(on_error: object) -> OnError:
+def _check_on_error(on_error: Any) -> OnError:
     try:
         return OnError(on_error)
     except ValueError:

@@ -68,11 +68,11 @@ def _limit_report(manipulator: Any, q: np.ndarray) -> list[str]:
 def _describe(manipulator: Any, q: np.ndarray) -> dict[str, Any]:
     """Everything the commands report about one configuration (JSON-ready)."""
     from pipescan.manipulator import JOINT_NAMES, TASK_NAMES
-    from pipescan.singularity import classify, joint_margins
+    from pipescan.singularity import SingularityType, classify, joint_margins
 
     x = manipulator.forward(q)
     d3m, rhom = joint_margins(manipulator.design, q)
-    kind = classify(manipulator.design, q)
+    kind = SingularityType(int(classify(manipulator.design, q)))
     outside = _limit_report(manipulator, q)
     return {
         "q": {name: float(v) for name, v in zip(JOINT_NAMES, q, strict=True)},
