@@ -1,0 +1,122 @@
+"""`pipescan plan`: files, exit codes 0 / 1, the summary, pictures on request."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from pipescan.cli import main
+from pipescan.export import CSV_COLUMNS
+
+REPORT_KEYS = ["schema", "ok", "violations", "duration_s", "path_length_m", "samples", "segments",
+               "min_d3_m", "min_rho_m", "max_tilt_deg", "max_abs_dq", "max_abs_ddq", "limits",
+               "design", "weld", "scan", "motion", "checks", "spacing"]  # fmt: skip
+
+SMALL = """
+[weld]
+type = "branch"
+[scan]
+span = 0.15
+sweep_length = 0.03
+{scan}
+[checks]
+{checks}
+"""
+
+
+def _write(tmp_path, scan="", checks=""):
+    cfg = tmp_path / "plan.toml"
+    cfg.write_text(SMALL.format(scan=scan, checks=checks))
+    return cfg
+
+
+def test_plan_passes_exit_0_and_writes_files(tmp_path, capsys):
+    out = tmp_path / "deep" / "out"  # created with its parents
+    rc = main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(out)])
+    captured = capsys.readouterr()
+    assert rc == 0, captured
+    assert sorted(p.name for p in out.iterdir()) == ["report.json", "trajectory.csv"]
+    header = (out / "trajectory.csv").read_text().splitlines()[0]
+    assert header == ",".join(CSV_COLUMNS)
+    assert header == (
+        "t,segment,kind,s,x,y,z,phi,dx,dy,dz,dphi,ddx,ddy,ddz,ddphi,"
+        "q1,q2,q3,q4,dq1,dq2,dq3,dq4,ddq1,ddq2,ddq3,ddq4,u,v"
+    )
+    report = json.loads((out / "report.json").read_text())
+    for key in REPORT_KEYS:
+        assert key in report, key
+    assert report["schema"] == "pipescan.report/1" and report["ok"] is True
+    assert report["violations"] == []
+    rows = (out / "trajectory.csv").read_text().splitlines()[1:]
+    assert len(rows) == report["samples"]
+    assert "PASS" in captured.out and "segments" in captured.out and "duration" in captured.out
+    assert "min |d3|" in captured.out and "tilt" in captured.out
+
+
+def test_plan_that_breaks_a_limit_exits_1_with_violations_and_files(tmp_path, capsys):
+    cfg = _write(tmp_path, scan="start_angle = 0.7", checks="tilt_limit_deg = 20.0")
+    out = tmp_path / "out"
+    rc = main(["plan", str(cfg), "--no-plots", "-o", str(out)])
+    captured = capsys.readouterr()
+    assert rc == 1
+    report = json.loads((out / "report.json").read_text())
+    assert report["ok"] is False and report["violations"]
+    for v in report["violations"]:
+        assert set(v) >= {"check", "segment", "t", "value", "limit", "message"}
+        assert v["check"] == "tilt" and v["value"] > v["limit"] == 20.0
+    assert (out / "trajectory.csv").exists()
+    assert "FAIL" in captured.out
+    assert report["violations"][0]["message"] in captured.out
+    assert f"{len(report['violations'])} violation" in captured.out
+
+
+def test_default_plan_help_lists_flags(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["plan", "--help"])
+    assert info.value.code == 0
+    text = capsys.readouterr().out
+    for flag in ("--no-plots", "--animate", "-o"):
+        assert flag in text
+
+
+def test_plan_writes_pictures_and_animation_on_request(tmp_path, capsys, monkeypatch):
+    pytest.importorskip("matplotlib")
+    from pipescan.plotting import animation
+
+    calls = []
+
+    def fake_animation(plan, path, **kwargs):  # the GIF itself is tested with its writer
+        calls.append((plan, path))
+        path.write_bytes(b"GIF89a")
+        return path
+
+    monkeypatch.setattr(animation, "write_animation", fake_animation)
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text(
+        '[weld]\ntype = "circumferential"\n[scan]\npattern = "simple"\nspan = 0.05\n'
+        "[motion]\nsample_time = 0.05\n"
+    )
+    out = tmp_path / "out"
+    gif = tmp_path / "scan.gif"
+    rc = main(["plan", str(cfg), "-o", str(out), "--animate", str(gif)])
+    text = capsys.readouterr().out
+    assert rc == 0
+    names = {p.name for p in out.iterdir()}
+    assert {"trajectory.csv", "report.json"} <= names
+    pngs = [n for n in names if n.endswith(".png")]
+    assert pngs and all((out / n).stat().st_size > 0 for n in pngs)
+    assert len(calls) == 1 and calls[0][1] == gif and calls[0][0].report.ok
+    assert str(gif) in text
+
+
+def test_csv_rows_parse_and_kinds_are_words(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(out)]) == 0
+    capsys.readouterr()
+    lines = (out / "trajectory.csv").read_text().splitlines()
+    kinds = {ln.split(",")[2] for ln in lines[1:]}
+    assert kinds == {"approach", "sweep", "index", "retract"}
+    t = np.array([float(ln.split(",", 1)[0]) for ln in lines[1:]])
+    assert np.all(np.diff(t) > 0)
