@@ -61,6 +61,7 @@ _X_AL, _W_AL = leggauss(12)
 _TABLE_RTOL = 1e-14  # per-panel target of the inversion table, relative to the curve length
 _TABLE_MAX_PANELS = 400_000
 _TABLE_MIN_PANELS = 128  # before refinement; finer panels give better Newton starting points
+_AL_TABLE_BATCH = 16  # batches at least this long (and rtol >= 1e-12) use the table
 _AL_MAX_PANELS = 1024  # per interval in arc_length before the locally adaptive fallback
 _MAX_TAYLOR_STEPS = 2_000_000
 _END_SLACK = 1e-9  # relative overshoot of an open curve's end that is clipped, not refused
@@ -357,6 +358,9 @@ def arc_length(
     successive results agree to ``rtol``; the finer one is returned, so the actual error is
     usually far below ``rtol``). Intervals that do not settle (a near-singular integrand, as
     next to the side of the run pipe) fall back to locally adaptive bisection of the panels.
+    Batches of at least 16 intervals with ``rtol >= 1e-12`` use the curve's cached cumulative
+    table instead (the same locally adaptive quadrature, about 1e-14 relative, at the cost of
+    one short quadrature per interval end).
 
     Parameters
     ----------
@@ -406,6 +410,13 @@ def arc_length(
     hi = np.maximum(a0, b0).ravel()
     sign = np.where(b0 >= a0, 1.0, -1.0).ravel()
     scale = float(curve.period) if curve.period is not None else (ib - ia)
+    closed = is_closed(curve)
+    if (
+        lo.size >= _AL_TABLE_BATCH
+        and rtol >= 1e-12
+        and (closed or (lo.min() >= ia and hi.max() <= ib))
+    ):
+        return (sign * _table_lengths(curve, lo, hi, closed)).reshape(shape)
     m = np.maximum(1, np.ceil((hi - lo) / (scale / 16.0))).astype(np.int64)
     out = np.zeros(lo.size)
     active = np.flatnonzero(hi > lo)
@@ -422,6 +433,45 @@ def arc_length(
             keep = ~(done | giveup)
             active, prev = active[keep], cur[keep]
     return (sign * out).reshape(shape)
+
+
+def _table_lengths(
+    curve: Curve, lo: NDArray[np.float64], hi: NDArray[np.float64], closed: bool
+) -> NDArray[np.float64]:
+    """Lengths of many intervals ``lo <= hi`` from the curve's cumulative table.
+
+    An interval inside one panel is integrated directly; otherwise it is the sum of three
+    non-negative parts (head of the first panel, whole panels between, tail of the last), so
+    short intervals keep their relative accuracy.
+    """
+    table = _table_for(curve)
+    e, cum = table.edges, table.cum
+    panels = e.size - 1
+    if closed:
+        width = e[-1] - e[0]
+        k0, k1 = np.floor((lo - e[0]) / width), np.floor((hi - e[0]) / width)
+        w0, w1 = lo - k0 * width, hi - k1 * width
+    else:
+        k0 = k1 = np.zeros_like(lo)
+        w0, w1 = lo, hi
+    j0 = np.clip(np.searchsorted(e, w0, side="right") - 1, 0, panels - 1)
+    j1 = np.clip(np.searchsorted(e, w1, side="right") - 1, 0, panels - 1)
+    g0 = k0.astype(np.int64) * panels + j0
+    g1 = k1.astype(np.int64) * panels + j1
+    same = g0 >= g1
+    out = np.empty(lo.size)
+    if np.any(same):
+        out[same] = table._panel_integral(curve, lo[same], hi[same])
+    other = ~same
+    if np.any(other):
+        a0, a1, jj0, jj1 = w0[other], w1[other], j0[other], j1[other]
+        head = table._panel_integral(curve, a0, e[jj0 + 1])
+        tail = table._panel_integral(curve, e[jj1], a1)
+        gn, gl = g0[other] + 1, g1[other]
+        # cumulative length at the start of global panel g: (g // panels) turns + cum[g % panels]
+        mid = (gl // panels - gn // panels) * table.length + (cum[gl % panels] - cum[gn % panels])
+        out[other] = head + mid + tail
+    return out
 
 
 def _adaptive_fallback(curve: Curve, a: float, b: float) -> float:
