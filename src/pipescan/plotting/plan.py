@@ -353,7 +353,7 @@ def scan_region(traj: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
 def view_azimuth(lo: NDArray[np.float64], hi: NDArray[np.float64]) -> float:
     """Camera azimuth [deg] looking at the box ``lo..hi`` from outside the pipe, a little aside."""
     mid = 0.5 * (lo + hi)
-    if math.hypot(mid[0], mid[1]) < 1e-9:
+    if math.hypot(mid[0], mid[1]) < 0.25 * float(np.max(hi - lo)):  # all around the pipe
         return -60.0
     return math.degrees(math.atan2(mid[1], mid[0])) + 35.0
 
@@ -369,6 +369,47 @@ def frame_scene(ax: Axes, plan: Plan, extra: NDArray[np.float64]) -> None:
     ring = clamp_ring(plan.manipulator.design)
     _set_equal_3d(ax, np.concatenate([mesh_pts, x, ring, np.asarray(extra).reshape(-1, 3)]))
     ax.view_init(elev=18, azim=view_azimuth(*scan_region(plan.trajectory)))
+
+
+def _refine(grid: NDArray[np.float64], factor: int) -> NDArray[np.float64]:
+    """Bilinear upsampling of a 2-D grid by ``factor`` in both directions."""
+    for axis in (0, 1):
+        n = grid.shape[axis]
+        pos = np.linspace(0.0, n - 1, factor * (n - 1) + 1)
+        i0 = np.minimum(np.floor(pos).astype(int), n - 2)
+        w = pos - i0
+        a, b = np.take(grid, i0, axis=axis), np.take(grid, i0 + 1, axis=axis)
+        w = w[:, None] if axis == 0 else w[None, :]
+        grid = a * (1 - w) + b * w
+    return grid
+
+
+def _closeup_meshes(
+    weld: Any, lo: NDArray[np.float64], hi: NDArray[np.float64], facets: int = 36
+) -> list[tuple[str, Any, Any, Any]]:
+    """The part of each pipe mesh near the box ``lo..hi``, refined to about ``facets`` facets
+    across the box (so that clipping to the axes does not leave holes)."""
+    out = []
+    span = float(np.max(hi - lo))
+    for label, x, y, z in _meshes(weld):
+        if min(x.shape) < 2:
+            continue
+        p = np.stack([x, y, z], axis=-1)
+        step = max(
+            float(np.max(np.linalg.norm(np.diff(p, axis=0), axis=-1))),
+            float(np.max(np.linalg.norm(np.diff(p, axis=1), axis=-1))),
+        )
+        near = np.all((p >= lo - step) & (p <= hi + step), axis=-1)
+        if not near.any():
+            continue
+        rows, cols = np.flatnonzero(near.any(axis=1)), np.flatnonzero(near.any(axis=0))
+        r0, r1 = max(rows[0] - 1, 0), min(rows[-1] + 2, x.shape[0])
+        c0, c1 = max(cols[0] - 1, 0), min(cols[-1] + 2, x.shape[1])
+        if r1 - r0 < 2 or c1 - c0 < 2:
+            continue
+        factor = int(min(max(math.ceil(step / (span / facets)), 1), 12))
+        out.append((label, *(_refine(g[r0:r1, c0:c1], factor) for g in (x, y, z))))
+    return out
 
 
 def _weld_name(plan: Plan) -> str:
@@ -429,10 +470,24 @@ def scene_figure(plan: Plan, *, poses: int = SCENE_POSES) -> Figure:
     # close-up of the scan region
     ax2 = fig.add_subplot(1, 2, 2, projection="3d", computed_zorder=False)
     lo, hi = scan_region(traj)
-    span = max(float((hi - lo).max()), 0.02)
-    box_lo, box_hi = lo - 0.15 * span, hi + 0.15 * span
-    for artist in draw_pipes(ax2, plan.weld, alpha=0.22, counts=(145, 25), clip=True):
-        artist.set_label(None)
+    # a box around the scan, no axis squashed to less than 0.4 of the longest
+    half = 0.5 * (hi - lo)
+    half = np.maximum(half, 0.4 * max(float(half.max()), 0.01)) * 1.15
+    box_lo, box_hi = 0.5 * (lo + hi) - half, 0.5 * (lo + hi) + half
+    for i, (_, mx, my, mz) in enumerate(_closeup_meshes(plan.weld, box_lo, box_hi)):
+        ax2.plot_surface(
+            mx,
+            my,
+            mz,
+            color=_PIPE_COLOURS[i % len(_PIPE_COLOURS)],
+            alpha=0.22,
+            linewidth=0.2,
+            edgecolor=(0.45, 0.5, 0.6, 0.07),
+            rcount=mx.shape[0],
+            ccount=mx.shape[1],
+            shade=False,
+            axlim_clip=True,
+        )
     curve = plan.weld.centreline
     u0, u1 = curve.interval
     cl = np.asarray(curve.point(np.linspace(u0, u1, 2000)))
@@ -576,7 +631,7 @@ def margins_figure(plan: Plan) -> Figure:
     dist1 = np.asarray(distance_to_type1(design, x))
     dist2 = np.asarray(distance_to_type2(design, x))
     tilt = np.degrees(np.asarray(traj.tilt))
-    fig, axes = plt.subplots(4, 1, figsize=(12, 10), sharex=True)
+    fig, axes = plt.subplots(4, 1, figsize=(15, 10), sharex=True)
     fig.suptitle("Singularity margins and probe tilt along the trajectory", fontsize=13)
     rows = (
         (d3, "min_d3", r"$|d_3|$ [m]", "type-2 margin $|d_3|$ (prismatic retraction)", 1.0),
@@ -601,7 +656,7 @@ def margins_figure(plan: Plan) -> Figure:
         )
         ax.set_ylabel(ylabel)
         ax.set_ylim(bottom=0)
-        ax.legend(fontsize=8, loc="best")
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.005, 1.0))
     ax = axes[2]
     _shade_segments(ax, traj)
     ax.plot(t, dist1, color="#e377c2", lw=1.1, label="distance to type-1 cylinder $X^2+Y^2=z_k^2$")
@@ -614,7 +669,7 @@ def margins_figure(plan: Plan) -> Figure:
     )
     ax.set_ylabel("task-space distance [m]")
     ax.set_ylim(bottom=0)
-    ax.legend(fontsize=8, loc="best")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.005, 1.0))
     ax = axes[3]
     _shade_segments(ax, traj)
     ax.plot(
@@ -635,7 +690,7 @@ def margins_figure(plan: Plan) -> Figure:
         )
     ax.set_ylabel("probe tilt [deg]")
     ax.set_ylim(bottom=0)
-    ax.legend(fontsize=8, loc="best")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.005, 1.0))
     ax.set_xlabel("time t [s]")
     for a in axes:
         a.grid(alpha=0.3)
@@ -666,12 +721,15 @@ def spacing_figure(plan: Plan) -> Figure | None:
     )
     closing = getattr(spacing, "closing_gap", None)
     if closing is not None and np.isfinite(closing):
-        ax.bar(
-            [gaps.size + 1],
-            [(float(closing) - d) * 1e3],
-            color="#ff7f0e",
-            width=0.8,
-            label="closing gap $-$ d (last foot to first, closed weld)",
+        ax.text(
+            0.01,
+            0.97,
+            f"closing gap (last foot back to the first): {float(closing) * 1e3:.3f} mm",
+            transform=ax.transAxes,
+            ha="left",
+            va="top",
+            fontsize=9,
+            bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "0.7", "alpha": 0.9},
         )
     ax.axhline(0.0, color="k", lw=0.8)
     method = getattr(getattr(plan.path, "spec", None), "method", None)

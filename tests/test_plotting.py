@@ -1,0 +1,204 @@
+"""The plan pictures and the animation: real image files of the expected size and content."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from pipescan.config import config_from_dict
+from pipescan.errors import InputError
+from pipescan.planner import plan_scan
+from pipescan.plotting.animation import frame_samples, write_animation
+from pipescan.plotting.plan import (
+    SCENE_POSES,
+    joints_figure,
+    margins_figure,
+    scene_figure,
+    write_plan_figures,
+)
+from pipescan.urdf import link_points
+
+# Figure sizes in inches at 110 dpi (plotting.plan._DPI)
+_SIZES = {
+    "scene.png": (1650, 880),
+    "joints.png": (1650, 1100),
+    "margins.png": (1650, 1100),
+    "spacing.png": (1210, 550),
+}
+
+
+def _small(weld: dict, scan: dict) -> dict:
+    return {"weld": weld, "scan": scan, "motion": {"sample_time": 0.05}}
+
+
+@pytest.fixture(scope="module")
+def meander_plan():
+    """A short meander on the paper's branch weld (a few sweeps, coarse time grid)."""
+    return plan_scan(config_from_dict(_small({"type": "branch"}, {"span": 0.45})))
+
+
+@pytest.fixture(scope="module")
+def simple_plan():
+    """A simple path along part of a circumferential weld."""
+    scan = {"pattern": "simple", "side": "above", "span": 0.5}
+    return plan_scan(config_from_dict(_small({"type": "circumferential"}, scan)))
+
+
+def _check_png(path, size):
+    with Image.open(path) as im:
+        assert im.format == "PNG"
+        assert im.size == size
+        assert im.mode in ("RGB", "RGBA")
+        pixels = np.asarray(im.convert("L"), dtype=float)
+    assert pixels.std() > 10.0  # not blank
+    assert (pixels < 128).mean() > 0.002  # there is dark ink (text, lines)
+
+
+def test_meander_figures_are_real_pngs(meander_plan, tmp_path):
+    out = tmp_path / "pics"
+    written = write_plan_figures(meander_plan, out)
+    assert [p.name for p in written] == ["scene.png", "joints.png", "margins.png", "spacing.png"]
+    for p in written:
+        _check_png(p, _SIZES[p.name])
+    assert sorted(p.name for p in out.iterdir()) == sorted(_SIZES)  # no temp files left
+
+
+def test_simple_scan_has_no_spacing_figure(simple_plan, tmp_path):
+    written = write_plan_figures(simple_plan, tmp_path)
+    assert [p.name for p in written] == ["scene.png", "joints.png", "margins.png"]
+    for p in written:
+        _check_png(p, _SIZES[p.name])
+
+
+def test_drawn_manipulator_reaches_its_path_point(meander_plan):
+    import matplotlib.pyplot as plt
+
+    fig = scene_figure(meander_plan)
+    traj = meander_plan.trajectory
+    arms = [
+        line
+        for ax in fig.axes
+        for line in ax.get_lines()
+        if (line.get_gid() or "").startswith("manipulator-pose-")
+    ]
+    assert len(arms) == SCENE_POSES
+    for line in arms:
+        i = int(line.get_gid().rsplit("-", 1)[1])
+        xs, ys, zs = line.get_data_3d()
+        tip = np.array([xs[-1], ys[-1], zs[-1]])
+        # the arm ends at the planned path point of its sample ...
+        np.testing.assert_allclose(tip, traj.x[i, :3], rtol=0, atol=1e-9)
+        # ... and joint 2 lies on the clamp ring of radius a1 in the base plane
+        np.testing.assert_allclose(math.hypot(xs[0], ys[0]), meander_plan.manipulator.design.a1)
+        assert abs(zs[0]) < 1e-12
+    # the forward model and the drawn chain agree at every sample, not only the drawn poses
+    tips = link_points(meander_plan.manipulator.design, traj.q)[:, -1]
+    np.testing.assert_allclose(tips, meander_plan.manipulator.forward(traj.q)[:, :3], atol=1e-12)
+    plt.close(fig)
+
+
+def _has_limit(ax, value: float) -> bool:
+    dashed = [
+        line for line in ax.get_lines() if line.get_linestyle() == "--" and len(line.get_ydata())
+    ]
+    if any(np.allclose(line.get_ydata(), value) for line in dashed):
+        return True
+    return any(f"{abs(value):.3g}" in t.get_text() for t in ax.texts)
+
+
+def test_joint_limits_are_drawn_or_named(meander_plan):
+    import matplotlib.pyplot as plt
+
+    fig = joints_figure(meander_plan)
+    lim = meander_plan.manipulator.limits
+    axes = np.asarray(fig.axes[:12]).reshape(4, 3)
+    for j in range(4):
+        scale = 1.0 if j == 2 else 180.0 / math.pi
+        for c, (lo, hi) in enumerate(
+            [
+                (lim.position_min[j], lim.position_max[j]),
+                (-lim.velocity[j], lim.velocity[j]),
+                (-lim.acceleration[j], lim.acceleration[j]),
+            ]
+        ):
+            ax = axes[j, c]
+            assert "[" in ax.get_ylabel() and "]" in ax.get_ylabel()  # units
+            for v in (lo, hi):
+                assert _has_limit(ax, v * scale), (j, c, v)
+    plt.close(fig)
+
+
+def test_margin_thresholds_are_drawn(meander_plan):
+    import matplotlib.pyplot as plt
+
+    fig = margins_figure(meander_plan)
+    checks = meander_plan.config.checks
+    for ax, value in zip(fig.axes, (checks.min_d3, checks.min_rho), strict=False):
+        assert _has_limit(ax, value)
+    assert _has_limit(fig.axes[3], checks.tilt_limit_deg)
+    plt.close(fig)
+
+
+def test_animation_frames_and_size(meander_plan, tmp_path):
+    path = write_animation(meander_plan, tmp_path / "scan.gif", fps=4, seconds=1.0)
+    assert path == tmp_path / "scan.gif"
+    with Image.open(path) as im:
+        assert im.format == "GIF"
+        assert im.size == (640, 480)
+        assert im.n_frames == 5  # 1 s at 4 frames per second, first and last included
+        assert im.info["duration"] == 250
+        first = np.asarray(im.convert("L"), dtype=float)
+        im.seek(im.n_frames - 1)
+        last = np.asarray(im.convert("L"), dtype=float)
+    assert first.std() > 10.0
+    assert np.abs(first - last).sum() > 0  # the arm moved
+    assert [p.name for p in tmp_path.iterdir()] == ["scan.gif"]
+
+
+def test_frame_samples():
+    t = np.arange(0, 100.0, 0.01)
+    idx = frame_samples(t, fps=10, seconds=20)
+    assert idx.size == 201 and idx[0] == 0 and idx[-1] == t.size - 1
+    assert np.all(np.diff(idx) > 0)
+    # spread evenly over the plan's time, each frame the nearest sample
+    np.testing.assert_allclose(t[idx], np.linspace(0, t[-1], 201), atol=0.005 + 1e-12)
+    short = frame_samples(t[:501], fps=10, seconds=20)  # a 5 s plan plays in real time
+    assert short.size == 51
+    coarse = np.array([0.0, 1.0, 2.0])
+    assert frame_samples(coarse, fps=30, seconds=20).tolist() == [0, 1, 2]  # at most one per sample
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"fps": 0, "seconds": 1}, r"fps: 0 must be a finite number > 0"),
+        ({"fps": 10, "seconds": -2.0}, r"seconds: -2.0 must be a finite number > 0"),
+        ({"fps": math.nan, "seconds": 1}, r"fps: nan must be"),
+    ],
+)
+def test_frame_samples_bad_input(kwargs, match):
+    with pytest.raises(InputError, match=match):
+        frame_samples(np.arange(10.0), **kwargs)
+
+
+def test_frame_samples_empty_times():
+    with pytest.raises(InputError, match=r"t: expected a non-empty 1-D array"):
+        frame_samples(np.array([]), fps=10, seconds=1)
+
+
+def test_animation_bad_directory(meander_plan, tmp_path):
+    with pytest.raises(InputError, match=r"animation: directory .* does not exist"):
+        write_animation(meander_plan, tmp_path / "missing" / "a.gif")
+
+
+def test_modules_import_without_matplotlib():
+    code = (
+        "import sys; import pipescan.plotting.plan, pipescan.plotting.animation, pipescan.urdf; "
+        "sys.exit(1 if 'matplotlib' in sys.modules else 0)"
+    )
+    assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0
