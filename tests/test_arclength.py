@@ -95,6 +95,29 @@ def test_arc_length_batch_equals_loop(shape: tuple[int, ...]) -> None:
     np.testing.assert_allclose(got, loop, rtol=1e-13, atol=1e-15)
 
 
+@pytest.mark.parametrize(
+    "name", ["paper_branch", "branch_tight", "run_section", "arc", "reversed_branch"]
+)
+def test_arc_length_long_batches_short_and_multi_turn_intervals(name: str) -> None:
+    # Long batches go through the cached cumulative table; short intervals keep their
+    # relative accuracy and closed curves may span several turns.
+    c = CURVES[name]
+    a, b = c.interval
+    rng = np.random.default_rng(5)
+    steps = rng.choice([1e-9, 1e-6, 1e-3, 0.1, 0.9], size=40)
+    if is_closed(c):
+        u0 = rng.uniform(-10.0, 10.0, size=40)
+        u1 = u0 + np.where(np.arange(40) % 5 == 0, 13.0, steps)
+    else:
+        u0 = rng.uniform(a, a + 0.5 * (b - a), size=40)
+        u1 = u0 + steps * 0.5 * (b - a)
+    got = arc_length(c, u0, u1)
+    ref = np.array([ref_length(c, float(x), float(y)) for x, y in zip(u0, u1, strict=True)])
+    np.testing.assert_allclose(got, ref, rtol=1e-12, atol=0)
+    single = np.array([float(arc_length(c, x, y)) for x, y in zip(u0, u1, strict=True)])
+    np.testing.assert_allclose(got, single, rtol=1e-12, atol=0)
+
+
 def test_arc_length_near_the_side_of_the_run_pipe() -> None:
     # |Phi'| grows like 1/sqrt(distance to the side): the locally adaptive fallback copes.
     sec = RunPipeSection(0.35, -0.8, 0.0, 0.5, 0.3, 0.35 / np.cos(0.5) - 1e-6)
