@@ -191,3 +191,25 @@ def test_joint_limits_type_is_used(tmp_path):
     lims = [j.limit for j in robot.robot.joints if j.type != "fixed"]
     assert [lim.velocity for lim in lims] == [0.1, 0.2, 0.3, 0.4]
     assert [lim.lower for lim in lims] == [-3.0, 1.0, 0.1, -2.0]
+
+
+def test_cli_uses_the_config_design_and_limits(tmp_path):
+    config = tmp_path / "plan.toml"
+    config.write_text(
+        "[design]\na1 = 0.5\nzk = -0.01\nphik = 0.2\n"
+        "[limits]\nvelocity = [0.5, 0.9, 0.2, 1.2]\n"
+        '[weld]\ntype = "circumferential"\n',
+        encoding="utf-8",
+    )
+    out = tmp_path / "robot.urdf"
+    assert main(["urdf", str(config), "-o", str(out), "--name", "custom"]) == 0
+    robot = yourdfpy.URDF.load(str(out), load_meshes=False)
+    assert robot.robot.name == "custom"
+    by_name = {j.name: j for j in robot.robot.joints}
+    np.testing.assert_array_equal(by_name["theta2"].origin[:3, 3], [0.5, 0, 0])
+    assert [by_name[n].limit.velocity for n in JOINT_NAMES] == [0.5, 0.9, 0.2, 1.2]
+    q = np.array([0.4, 3.0, 0.35, -0.2])
+    robot.update_cfg(q)
+    design = Design(a1=0.5, a4=0.10, xk=0.05, yk=0.0, zk=-0.01, phik=0.2)
+    ref = _closed_form(design, q)
+    np.testing.assert_allclose(robot.get_transform("transducer")[:3, 3], ref[:3], atol=1e-12)

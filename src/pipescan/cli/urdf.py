@@ -11,23 +11,11 @@ from pipescan.errors import InputError
 __all__ = ["register"]
 
 
-def _manipulator(config: str | None):  # -> Manipulator
-    """The manipulator of ``config`` (None = the built-in default)."""
-    try:
-        from pipescan.config import load_config
-    except ImportError:  # the config layer is optional for this command
-        if config is not None:
-            raise InputError(f"CONFIG: {config!r} cannot be read: no config support") from None
-        from pipescan.manipulator import Manipulator
-
-        return Manipulator.default()
-    return load_config(config).manipulator
-
-
 def _run(args: argparse.Namespace) -> int:
+    from pipescan.config import load_config
     from pipescan.urdf import urdf_from_design, write_urdf
 
-    manipulator = _manipulator(args.config)
+    manipulator = load_config(args.config).manipulator
     if args.output == "-":
         sys.stdout.write(urdf_from_design(manipulator.design, manipulator.limits, name=args.name))
         return 0
