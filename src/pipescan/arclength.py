@@ -783,7 +783,6 @@ def spacing_parameters(
             )
         full_turn = False
     u_end = u_in + span_v
-    table = _table_for(curve)
     length = float(arc_length(curve, u_in, u_end, rtol=1e-13))
     q = length / d
     if q > _MAX_FEET:
@@ -798,6 +797,7 @@ def spacing_parameters(
         d_used = d
 
     if method is ArcLengthMethod.EXACT:
+        table = _table_for(curve)
         if full_turn:
             n_feet = (
                 (q_int if q_int is not None else math.ceil(q))
