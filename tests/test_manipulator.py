@@ -240,11 +240,14 @@ def test_fk_of_ik_is_identity_for_every_branch():
 def test_inverse_all_lists_the_four_branches_in_order():
     rng = np.random.default_rng(2)
     d = random_design(rng)
-    x = random_poses(rng, d, 200)
+    x = random_poses(rng, d, 4)  # 4 poses: near (4, 4) must not align with the branch axis
     qa = inverse_all(d, x)
-    assert qa.shape == (200, 4, 4)
+    assert qa.shape == (4, 4, 4)
+    ref = rng.uniform(-20, 20, size=(4, 4))
+    qn = inverse_all(d, x, near=ref)
     for k, branch in enumerate(BRANCHES):
         np.testing.assert_array_equal(qa[:, k], inverse(d, x, branch=branch))
+        np.testing.assert_allclose(qn[:, k], inverse(d, x, branch=branch, near=ref), atol=1e-15)
 
 
 def _matching_branch_samples(rng, d, n, margin=1e-3):
@@ -633,3 +636,26 @@ def test_large_but_finite_values_pass_the_finite_check():
     # the cheap finiteness test sums the array; an overflowing sum must not be mistaken for NaN
     q = np.array([[1e308, 1e308, 0.3, 0.0]])
     assert forward(Design(), q).shape == (1, 4)
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(
+    d=designs,
+    rates=st.tuples(*[st.floats(-6.0, 6.0)] * 3),
+    q0=st.tuples(st.floats(-20, 20), st.floats(-20, 20), st.floats(0.2, 0.8), st.floats(-20, 20)),
+)
+def test_property_inverse_path_recovers_a_smooth_path(d, rates, q0):
+    t = np.linspace(0.0, 1.0, 600)
+    q = np.column_stack(
+        [
+            q0[0] + rates[0] * t,
+            q0[1] + rates[1] * t,
+            q0[2] + 0.1 * np.sin(3.0 * t),
+            q0[3] + rates[2] * t,
+        ]
+    )
+    rho = rho_of(d, q)
+    if np.min(np.abs(rho)) < 0.05 or np.ptp(np.sign(rho)) > 0:
+        return  # the path must stay on one branch, away from type 1
+    qp = inverse_path(d, forward(d, q), branch=(int(np.sign(rho[0])), 1), start=q[0])
+    np.testing.assert_allclose(qp, q, rtol=0, atol=1e-9)

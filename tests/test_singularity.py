@@ -126,6 +126,8 @@ def test_classification_tolerance():
     assert classify(d, q[2]) is SingularityType.REGULAR
     with pytest.raises(InputError, match=r"tol = -1: must be a finite number >= 0"):
         classify(d, q, tol=-1)
+    with pytest.raises(InputError, match=r"tol = 'a': must be a finite number >= 0"):
+        classify(d, q, tol="a")  # type: ignore[arg-type]
 
 
 def _brute_distance(points: np.ndarray, x: np.ndarray) -> float:

@@ -544,7 +544,8 @@ def inverse_all(
     Parameters
     ----------
     design, x, near, singular_tol, on_error
-        As for :func:`inverse`; ``near`` broadcasts against the output ``(..., 4, 4)``.
+        As for :func:`inverse`; ``near`` broadcasts against the poses ``(..., 4)`` and applies
+        to every branch.
 
     Returns
     -------
@@ -569,7 +570,8 @@ def inverse_all(
         out[..., k, :], ok_k = _inverse_core(design, xa, sv, sd, tol, mode is OnError.RAISE)
         if ok_k is not None:
             ok[..., k] = ok_k
-    _snap_near(out, near)
+    if near is not None:  # near broadcasts against the poses: add the branch axis
+        _snap_near(out, _as_batch("near", near, JOINT_NAMES)[..., None, :])
     if mode is OnError.MASK:
         return out, ok
     return out

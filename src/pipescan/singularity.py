@@ -141,7 +141,10 @@ def classify(
     shape ``(...)`` whose values are :class:`SingularityType` codes (compare them with the
     members, e.g. ``classify(d, q) == SingularityType.TYPE1``).
     """
-    tol_f = float(tol)
+    try:
+        tol_f = float(tol)
+    except (TypeError, ValueError):
+        tol_f = math.nan
     if not (math.isfinite(tol_f) and tol_f >= 0.0):
         raise InputError(f"tol = {tol!r}: must be a finite number >= 0 [m]")
     d3m, rhom = joint_margins(design, q)
