@@ -292,6 +292,44 @@ def test_taylor_spacing_is_foot_to_foot() -> None:
     np.testing.assert_allclose(sp.params, feet, rtol=0, atol=1e-12)
 
 
+class _Exp:
+    """``Phi(u) = (exp(5 u), 0, 0)`` on [0, 1]: speed grows fast, so eq. 25 can step backwards."""
+
+    interval = (0.0, 1.0)
+    period = None
+    nominal_speed = 1.0
+
+    def point(self, u):  # type: ignore[no-untyped-def]
+        u = np.asarray(u, dtype=float)
+        return np.stack([np.exp(5 * u), 0 * u, 0 * u], axis=-1)
+
+    def d1(self, u):  # type: ignore[no-untyped-def]
+        return 5 * self.point(u) * np.array([1.0, 0.0, 0.0])
+
+    def d2(self, u):  # type: ignore[no-untyped-def]
+        return 25 * self.point(u) * np.array([1.0, 0.0, 0.0])
+
+
+def test_taylor_refuses_to_step_backwards() -> None:
+    # Delta u = (x / 5)(1 - x / 2) with x = N exp(-5 u): no progress once N >= 2 exp(5 u).
+    with pytest.raises(InputError, match=r"does not advance from u=0\.0 with a step of 3\.0 m"):
+        parameter_at_arc_length(_Exp(), 0.0, 3.0, method=TAYLOR, resolution=3.0)
+    with pytest.raises(InputError, match="resolution is too coarse"):
+        spacing_parameters(_Exp(), 3.0, u_start=0.0, method=TAYLOR, resolution=3.0)
+    u = float(parameter_at_arc_length(_Exp(), 0.0, 3.0, method=TAYLOR, resolution=1e-3))
+    assert math.exp(5 * u) - 1.0 == pytest.approx(3.0, rel=1e-5)
+
+
+def test_taylor_spacing_stops_before_the_side_of_the_run_pipe() -> None:
+    side = 0.35 / math.cos(0.5)
+    sec = RunPipeSection(0.35, -0.8, 0.0, 0.5, 0.3, side - 1e-5)
+    exact = spacing_parameters(sec, 0.0201, u_start=0.3)
+    for n in (0.0201, 0.005):
+        sp = spacing_parameters(sec, 0.0201, u_start=0.3, method=TAYLOR, resolution=n)
+        assert sp.count == exact.count and np.all(np.diff(sp.params) > 0)
+        assert sp.params[-1] <= side - 1e-5
+
+
 # ---------------------------------------------------------------------------------------------
 # spacing
 

@@ -512,7 +512,20 @@ def _split_steps(s: NDArray[np.float64], resolution: float) -> tuple[NDArray, ND
     return n.astype(np.int64), rem
 
 
-def _taylor(curve: Curve, u_start: float, s: NDArray[np.float64], resolution: float):
+def _backwards(u: NDArray[np.float64], du: NDArray[np.float64], step: float) -> InputError:
+    i = int(np.flatnonzero(~(du > 0.0))[0]) if np.ndim(du) else 0
+    at = float(np.ravel(u)[i])
+    return InputError(
+        f"the taylor method (eq. 25) does not advance from u={at!r} with a step of {step!r} m "
+        "(the second-order term outweighs the first): the resolution is too coarse for this "
+        "curve; choose a smaller resolution or the exact method"
+    )
+
+
+def _taylor(
+    curve: Curve, u_start: float, s: NDArray[np.float64], resolution: float
+) -> NDArray[np.float64]:
+    """Eq. 25 from ``u_start`` for every target in ``s`` (1-d), sharing one march of steps ``N``."""
     n, rem = _split_steps(s, resolution)
     n_max = int(n.max()) if n.size else 0
     if n_max > _MAX_TAYLOR_STEPS:
@@ -524,14 +537,21 @@ def _taylor(curve: Curve, u_start: float, s: NDArray[np.float64], resolution: fl
     u = np.asarray(u_start, dtype=float)
     step = np.asarray(resolution)
     path[0] = u_start
-    for k in range(n_max):
-        u = u + _taylor_increment(curve, u, step)
-        path[k + 1] = u
-    base = path[n]
-    has_rem = rem > 0.0
-    out = base.copy()
-    if np.any(has_rem):
-        out[has_rem] = base[has_rem] + _taylor_increment(curve, base[has_rem], rem[has_rem])
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        for k in range(n_max):
+            du = _taylor_increment(curve, u, step)
+            if not du > 0.0:
+                raise _backwards(u, du, resolution)
+            u = u + du
+            path[k + 1] = u
+        base = path[n]
+        has_rem = rem > 0.0
+        out = base.copy()
+        if np.any(has_rem):
+            du = _taylor_increment(curve, base[has_rem], rem[has_rem])
+            if not np.all(du > 0.0):
+                raise _backwards(base[has_rem], du, float(rem[has_rem][~(du > 0.0)][0]))
+            out[has_rem] = base[has_rem] + du
     return out
 
 
@@ -833,7 +853,16 @@ def spacing_parameters(
             assert res is not None
             steps = np.asarray([d_used])
             u = u_in
+            # On an open curve, stop when the next foot cannot fit (true remaining length), so
+            # that eq. 25 is never marched past the curve's end (past the side of the run pipe
+            # there is no curve to evaluate).
+            end_table = None if closed else _table_for(curve)
+            s_end = 0.0 if end_table is None else float(end_table.s_at(curve, np.asarray(u_end)))
             while True:
+                if end_table is not None:
+                    left = s_end - float(end_table.s_at(curve, np.asarray(u)))
+                    if left < d_used * (1.0 - 1e-9):
+                        break
                 u = float(_taylor(curve, u, steps, res)[0])
                 if not u <= u_end + tol_u or len(feet) >= _MAX_FEET:
                     break
