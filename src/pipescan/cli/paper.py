@@ -5,8 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from pipescan.errors import InputError
+
+if TYPE_CHECKING:
+    from pipescan.paper import PaperComparison
 
 __all__ = ["register", "format_table"]
 
@@ -35,7 +39,7 @@ def _fmt(value: float | None, spec: str) -> str:
     return format(value, spec)
 
 
-def format_table(comparison) -> str:  # type: ignore[no-untyped-def]
+def format_table(comparison: PaperComparison) -> str:
     """The comparison as a plain-text table (our figures beside the paper's printed ones)."""
     from pipescan.paper import PAPER_PRINTED
 
