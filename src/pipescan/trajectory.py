@@ -93,7 +93,7 @@ class MotionSpec:
     speed: float = 0.03
     acceleration: float = 0.2
     jerk: float = 1.5
-    sample_time: float = 0.01
+    sample_time: float = 0.004
     home: tuple[float, float, float, float] = (0.0, float(np.pi), 0.30, 0.0)
     standoff: float = 0.02
 
@@ -276,20 +276,49 @@ class _CartesianPiece:
     fixed_normal: FloatArray | None = None  # for touch-down / lift-off: the normal used for tilt
 
 
+def _stencil_weights() -> FloatArray:
+    """Weights of 5-point stencils for f' and f'' with offsets ``(j + k) h``, ``j = -2..2``.
+
+    Shape ``(5 shifts k = -2..2, 2 derivatives, 5 points)``; ``k = 0`` is the central stencil,
+    the others lean inwards at the ends of an interval. Solved from the Taylor conditions.
+    """
+    out = np.empty((5, 2, 5))
+    for i, k in enumerate(range(-2, 3)):
+        x = np.arange(-2, 3) + k
+        vander = np.vander(x, 5, increasing=True).T  # rows: x^0 .. x^4
+        for d, rhs in enumerate(([0, 1, 0, 0, 0], [0, 0, 2, 0, 0])):
+            out[i, d] = np.linalg.solve(vander, np.asarray(rhs, dtype=float))
+    return out
+
+
+_STENCIL = _stencil_weights()
+
+
 def _stencil_phi(
     manipulator: Manipulator, piece: _CartesianPiece, u: FloatArray
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``phi(u)`` (wrapped) and ``dphi/du``, ``d2phi/du2`` by a 5-point central stencil."""
+    """``phi(u)`` (wrapped) and ``dphi/du``, ``d2phi/du2`` by 5-point stencils in ``u``.
+
+    The step is ``1e-3`` of the parameter range; every stencil point lies inside the
+    curve's interval (central stencils, leaning inwards within two steps of an end).
+    """
     u0, u1 = piece.curve.interval
     h = _STENCIL_REL_STEP * (u1 - u0)
-    offsets = np.array([-2.0, -1.0, 0.0, 1.0, 2.0]) * h
-    uu = u[None, :] + offsets[:, None]  # (5, n)
+    k_lo = np.ceil((u0 - u) / h - 1e-9) + 2.0
+    k_hi = np.floor((u1 - u) / h + 1e-9) - 2.0
+    shift = np.clip(0.0, k_lo, k_hi).astype(int)
+    shift = np.clip(shift, -2, 2)
+    offsets = np.arange(-2, 3)[:, None] + shift[None, :]  # (5, n) in steps
+    uu = np.clip(u[None, :] + offsets * h, u0, u1)
     pts = piece.curve.point(uu)
     phi = orientation_from_normal(manipulator, pts, piece.surface.inward_normal(pts))
-    centre = phi[2]
+    centre_row = -offsets[0]  # the row whose offset is 0 (one per sample)
+    cols = np.arange(u.shape[0])
+    centre = phi[centre_row, cols]
     d = np.angle(np.exp(1j * (phi - centre)))  # differences wrapped to (-pi, pi]
-    phi_u = (d[0] - 8.0 * d[1] + 8.0 * d[3] - d[4]) / (12.0 * h)
-    phi_uu = (-d[0] + 16.0 * d[1] + 16.0 * d[3] - d[4]) / (12.0 * h * h)  # d[2] == 0
+    w = _STENCIL[shift + 2]  # (n, 2, 5)
+    phi_u = np.einsum("nj,jn->n", w[:, 0], d) / h
+    phi_uu = np.einsum("nj,jn->n", w[:, 1], d) / (h * h)
     return centre, phi_u, phi_uu
 
 
