@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 import subprocess
 import sys
 
@@ -158,6 +159,9 @@ def test_animation_frames_and_size(meander_plan, tmp_path):
     assert first.std() > 10.0
     assert np.abs(first - last).sum() > 0  # the arm moved
     assert [p.name for p in tmp_path.iterdir()] == ["scan.gif"]
+    mask = os.umask(0)
+    os.umask(mask)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~mask  # a normal file, not mkstemp's 0600
 
 
 def test_frame_samples():

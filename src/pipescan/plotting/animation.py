@@ -42,6 +42,12 @@ __all__ = ["frame_samples", "write_animation"]
 _MAX_FRAMES = 1200
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def _check_positive(name: str, value: float) -> float:
     v = float(value)
     if not (math.isfinite(v) and v > 0):
@@ -196,10 +202,10 @@ def write_animation(
     ax.set_xlabel("X [m]")
     ax.set_ylabel("Y [m]")
     ax.set_zlabel("Z [m]")
-    ax.tick_params(labelsize=7, pad=0)
+    ax.tick_params(labelsize=7, pad=3)
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
         axis.set_major_locator(MaxNLocator(4))
-    (trail,) = ax.plot([], [], [], color="k", lw=1.5)
+    (trail,) = ax.plot([], [], [], color="k", lw=1.2)
     (arm,) = ax.plot([], [], [], color="#303030", lw=4.0, solid_capstyle="round")
     (joints,) = ax.plot([], [], [], "o", color="#ff9f1c", mec="k", mew=0.6, ms=6)
     (tip,) = ax.plot([], [], [], "v", color="#e41a1c", mec="k", mew=0.6, ms=7)
@@ -225,6 +231,7 @@ def write_animation(
             for k in range(len(frames)):  # one draw per frame (grab_frame renders the figure)
                 update(k)
                 writer.grab_frame()
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual file mode
         os.replace(tmp, target)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
