@@ -348,16 +348,18 @@ def config_from_dict(data: Mapping[str, Any], *, source: str = "<config>") -> Pl
     used_scan["start_angle"] = float(start)
     if used_scan["span"] is None:
         used_scan["span"] = _build("scan", lambda: float(weld.max_span(start)))
-    used = {
+    used_motion: dict[str, Any] = {
+        f.name: getattr(motion, f.name) for f in fields(motion) if f.name != "standoff"
+    }  # scan.standoff is reported with the scan table, where the config has it
+    used_motion["home"] = list(motion.home)
+    used: dict[str, Mapping[str, Any]] = {
         "design": design.as_dict(),
         "limits": limits.as_dict(),
         "weld": weld_table.model_dump(),
         "scan": used_scan,
-        "motion": {**{f.name: getattr(motion, f.name) for f in fields(motion)}},
+        "motion": used_motion,
         "checks": {f.name: getattr(checks, f.name) for f in fields(checks)},
     }
-    used["motion"].pop("standoff")
-    used["motion"]["home"] = list(motion.home)
     return PlanConfig(
         manipulator=manipulator,
         weld=weld,

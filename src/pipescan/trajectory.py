@@ -549,7 +549,7 @@ def build_trajectory(
     counts = [len(r.s) for r in results]
     seg_index = np.repeat(np.arange(n_seg), counts)
     codes = np.array([KIND_CODES.index(k) for k in kinds], dtype=np.int64)
-    t = np.arange(int(sum(counts))) * ts
+    t = np.arange(int(sum(counts)), dtype=np.float64) * ts
     lengths = np.array(
         [np.nan] + [p.length for p in pieces if isinstance(p, _CartesianPiece)] + [np.nan]
     )
