@@ -264,3 +264,84 @@ def test_tilt_is_angle_between_axis_and_normal(weld, side, pattern):
     n_r = np.sum(n * arm, axis=1)
     rule = np.arctan2(-n[:, 2], n_r)
     np.testing.assert_allclose(np.angle(np.exp(1j * (rule - phi))), 0.0, atol=1e-9)
+
+
+@pytest.mark.parametrize("shape", [(), (5,), (2, 3, 2)])
+def test_orientation_rule_and_tilt_batch_equal_loop(shape):
+    from pipescan.manipulator import Manipulator
+    from pipescan.trajectory import orientation_from_normal, tilt_angle
+
+    m = Manipulator.default()
+    rng = np.random.default_rng(7)
+    az = rng.uniform(-np.pi, np.pi, size=shape)
+    pts = np.stack([0.3 * np.cos(az), 0.3 * np.sin(az), rng.uniform(-0.6, -0.3, size=shape)], -1)
+    n = rng.normal(size=shape + (3,))
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    phi = orientation_from_normal(m, pts, n)
+    axis = rng.normal(size=shape + (3,))
+    axis /= np.linalg.norm(axis, axis=-1, keepdims=True)
+    tilt = tilt_angle(axis, n)
+    assert phi.shape == shape and tilt.shape == shape
+    for idx in np.ndindex(*shape):
+        assert orientation_from_normal(m, pts[idx], n[idx]) == pytest.approx(phi[idx], abs=1e-15)
+        assert tilt_angle(axis[idx], n[idx]) == pytest.approx(tilt[idx], abs=1e-15)
+        # independent: the angle from the dot product
+        ref = np.arccos(np.clip(np.dot(axis[idx], n[idx]), -1.0, 1.0))
+        assert tilt[idx] == pytest.approx(ref, abs=1e-7)
+
+
+def test_orientation_rule_on_a_cylinder_points_radially_inward():
+    from pipescan.manipulator import Manipulator
+    from pipescan.trajectory import orientation_from_normal
+
+    m = Manipulator.default()
+    # with zk = 0 the arm plane contains the point: phi = pi exactly (probe pointing at z0)
+    from pipescan.manipulator import Design
+
+    m0 = Manipulator(Design(zk=0.0), m.limits)
+    az = np.linspace(-3, 3, 7)
+    pts = np.stack([0.3 * np.cos(az), 0.3 * np.sin(az), np.full(7, -0.4)], -1)
+    n = -pts.copy()
+    n[:, 2] = 0.0
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    phi = orientation_from_normal(m0, pts, n)
+    np.testing.assert_allclose(np.abs(phi), np.pi, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "kwargs, exc, match",
+    [
+        (dict(sample_time=0.0), "InputError", r"motion\.sample_time = 0\.0: must be a number > 0"),
+        (dict(sample_time=float("nan")), "InputError", r"motion\.sample_time"),
+        (dict(home=(0.0, 1.0, 0.3)), "InputError", r"motion\.home = .*must be 4 finite"),
+        (dict(standoff=-0.01), "InputError", r"scan\.standoff = -0\.01: must be a number > 0"),
+        (dict(speed=0.0), "LimitError", r"motion\.speed = 0\.0: must be a finite number > 0"),
+        (dict(jerk=-1.0), "LimitError", r"motion\.jerk = -1\.0"),
+    ],
+)
+def test_motion_spec_rejects_bad_values(kwargs, exc, match):
+    from pipescan import errors
+    from pipescan.trajectory import MotionSpec
+
+    with pytest.raises(getattr(errors, exc), match=match):
+        MotionSpec(**kwargs)
+
+
+def test_build_trajectory_needs_segments():
+    from pipescan.errors import InputError
+    from pipescan.manipulator import Manipulator
+    from pipescan.trajectory import MotionSpec, build_trajectory
+
+    with pytest.raises(InputError, match="scan path has no segments"):
+        build_trajectory(Manipulator.default(), (), MotionSpec())
+
+
+def test_progress_is_reported_per_segment():
+    from pipescan.trajectory import build_trajectory
+
+    plan = planned("circumferential", "above", "meander")
+    calls = []
+    tr = build_trajectory(plan.manipulator, plan.path.segments, plan.config.motion,
+                          progress=lambda done, total: calls.append((done, total)))  # fmt: skip
+    assert calls[-1] == (tr.segments, tr.segments)
+    assert [c[0] for c in calls] == sorted(c[0] for c in calls)

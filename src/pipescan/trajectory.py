@@ -30,7 +30,7 @@ trajectory" and the orientation rule.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -262,7 +262,6 @@ class _Samples:
     tilt: FloatArray
     q_end: FloatArray
     phi_end: float
-    extra: dict[str, Any] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -273,7 +272,8 @@ class _CartesianPiece:
     surface: Surface
     profile: MotionProfile
     coordinates: Any = None  # WeldCoordinates, or None for touch-down / lift-off
-    fixed_normal: FloatArray | None = None  # for touch-down / lift-off: the normal used for tilt
+    # Touch-down and lift-off lines: the normal they run along (for the tilt); phi is held.
+    fixed_normal: FloatArray | None = None
 
 
 def _stencil_weights() -> FloatArray:
@@ -328,9 +328,9 @@ def _sample_cartesian(
     tau: FloatArray,
     q_prev: FloatArray,
     phi_prev: float,
-    constant_phi: float | None,
 ) -> _Samples:
-    """Sample a path segment at local times ``tau`` (plus its end), continuing from ``q_prev``."""
+    """Sample a path segment at local times ``tau`` (plus its end), continuing from ``q_prev``
+    and ``phi_prev`` (held constant along touch-down and lift-off lines)."""
     taus = np.append(tau, piece.profile.duration)  # the last row is the exact end
     p, vel, acc, _ = piece.profile.evaluate(taus)
     s = np.clip(p[:, 0], 0.0, piece.length)
@@ -351,8 +351,8 @@ def _sample_cartesian(
     x[:, :3] = pos
     dx[:, :3] = d1 * udot[:, None]
     ddx[:, :3] = d2 * (udot**2)[:, None] + d1 * uddot[:, None]
-    if constant_phi is not None:
-        x[:, 3] = constant_phi
+    if piece.fixed_normal is not None:
+        x[:, 3] = phi_prev
         dx[:, 3] = 0.0
         ddx[:, 3] = 0.0
     else:
@@ -390,7 +390,6 @@ def _sample_cartesian(
         tilt=tilt[:-1],
         q_end=q[-1],
         phi_end=float(x[-1, 3]),
-        extra={"x_end": x[-1]},
     )
 
 
@@ -521,17 +520,8 @@ def build_trajectory(
         if isinstance(piece, MotionProfile):
             smp = _sample_joint_move(manipulator, piece, local_times(i, starts[i + 1], False))
         else:
-            const = phi_standoff if piece.kind is SegmentKind.APPROACH else None
-            if piece.kind is SegmentKind.RETRACT:
-                const = phi_prev
-            smp = _sample_cartesian(
-                manipulator,
-                piece,
-                local_times(i, starts[i + 1], False),
-                q_prev,
-                phi_prev,
-                const,
-            )
+            tau = local_times(i, starts[i + 1], False)
+            smp = _sample_cartesian(manipulator, piece, tau, q_prev, phi_prev)
         results.append(smp)
         q_prev, phi_prev = smp.q_end, smp.phi_end
         if progress is not None:
