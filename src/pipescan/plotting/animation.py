@@ -59,36 +59,35 @@ def _palette_writer() -> type:
     """matplotlib's PillowWriter, with every frame mapped onto the first frame's palette.
 
     Without dithering and with one palette, consecutive frames differ only where the arm
-    moves, so Pillow stores small changed regions and the GIF stays small.
+    moves, so Pillow stores small changed regions and the GIF stays small. ``add_rgba`` takes
+    a frame rendered by the caller (here: blitted), ``grab_frame`` renders the figure as usual.
     """
     from matplotlib.animation import PillowWriter
     from PIL import Image
 
+    swatches = [*KIND_COLOURS.values(), "#303030", "#ff9f1c", "#e41a1c", "#d62728", "#000000"]
+
     class PaletteWriter(PillowWriter):
         _palette: Image.Image | None = None
 
-        def grab_frame(self, **savefig_kwargs: object) -> None:
-            super().grab_frame(**savefig_kwargs)
-            frame = self._frames[-1].convert("RGB")
+        def _quantize(self, frame: Image.Image) -> Image.Image:
             if self._palette is None:
                 # the first frame, plus swatches of the colours that must stay exact
-                swatches = list(KIND_COLOURS.values()) + [
-                    "#303030",
-                    "#ff9f1c",
-                    "#e41a1c",
-                    "#d62728",
-                    "#000000",
-                    "#ffffff",
-                ]
                 size = 24
-                src = Image.new(
-                    "RGB", (frame.width + size, max(frame.height, size * len(swatches))), "white"
-                )
+                height = max(frame.height, size * len(swatches))
+                src = Image.new("RGB", (frame.width + size, height), "white")
                 src.paste(frame, (0, 0))
                 for k, colour in enumerate(swatches):
                     src.paste(colour, (frame.width, k * size, frame.width + size, (k + 1) * size))
                 self._palette = src.quantize(colors=256, method=Image.Quantize.MEDIANCUT)
-            self._frames[-1] = frame.quantize(palette=self._palette, dither=Image.Dither.NONE)
+            return frame.quantize(palette=self._palette, dither=Image.Dither.NONE)
+
+        def add_rgba(self, rgba: NDArray[np.uint8]) -> None:
+            self._frames.append(self._quantize(Image.fromarray(rgba[..., :3].copy(), "RGB")))
+
+        def grab_frame(self, **savefig_kwargs: object) -> None:
+            super().grab_frame(**savefig_kwargs)
+            self._frames[-1] = self._quantize(self._frames[-1].convert("RGB"))
 
     return PaletteWriter
 
@@ -226,11 +225,21 @@ def write_animation(
 
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp.gif", dir=target.parent)
     os.close(fd)
+    moving = (trail, arm, joints, tip, title)
     try:
+        # The camera does not move: draw the still scene once, then per frame restore it and
+        # draw only the moving artists on top (blitting).
+        for artist in moving:
+            artist.set_animated(True)
+        fig.canvas.draw()
+        background = fig.canvas.copy_from_bbox(fig.bbox)
         with writer.saving(fig, tmp, dpi):
-            for k in range(len(frames)):  # one draw per frame (grab_frame renders the figure)
+            for k in range(len(frames)):
                 update(k)
-                writer.grab_frame()
+                fig.canvas.restore_region(background)
+                for artist in moving:
+                    ax.draw_artist(artist)
+                writer.add_rgba(np.asarray(fig.canvas.buffer_rgba()))
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual file mode
         os.replace(tmp, target)
     except BaseException:
