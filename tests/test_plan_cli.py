@@ -120,3 +120,12 @@ def test_csv_rows_parse_and_kinds_are_words(tmp_path, capsys):
     assert kinds == {"approach", "sweep", "index", "retract"}
     t = np.array([float(ln.split(",", 1)[0]) for ln in lines[1:]])
     assert np.all(np.diff(t) > 0)
+
+
+def test_output_path_that_is_a_file_is_bad_input(tmp_path, capsys):
+    blocker = tmp_path / "out"
+    blocker.write_text("not a directory")
+    rc = main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(blocker)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1
+    assert "cannot write the plan there" in err[0] and str(blocker) in err[0]

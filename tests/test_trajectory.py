@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.integrate import quad
 
 from pipescan.config import config_from_dict
@@ -345,3 +347,34 @@ def test_progress_is_reported_per_segment():
                           progress=lambda done, total: calls.append((done, total)))  # fmt: skip
     assert calls[-1] == (tr.segments, tr.segments)
     assert [c[0] for c in calls] == sorted(c[0] for c in calls)
+
+
+@settings(max_examples=8, deadline=None, derandomize=True)
+@given(
+    weld=st.sampled_from(["branch", "circumferential", "elbow"]),
+    start=st.floats(-3.0, 3.0),
+    span=st.floats(0.05, 0.3),
+    offset=st.floats(0.0, 0.03),
+    pattern=st.sampled_from(["simple", "meander"]),
+)
+def test_random_scans_fk_and_surface(weld, start, span, offset, pattern):
+    cfg = config_from_dict(
+        {
+            "weld": {"type": weld},
+            "scan": {
+                "pattern": pattern,
+                "start_angle": start,
+                "span": span,
+                "offset": offset,
+                "sweep_length": 0.03,
+            },
+            "motion": {"sample_time": 0.02},
+        }  # fmt: skip
+    )
+    plan = plan_scan(cfg)
+    tr = plan.trajectory
+    np.testing.assert_allclose(plan.manipulator.forward(tr.q), tr.x, atol=1e-9, rtol=0)
+    scan = np.isfinite(tr.u)
+    surface = plan.weld.surface(plan.path.side)
+    np.testing.assert_allclose(surface.distance(tr.x[scan, :3]), 0.0, atol=1e-6)
+    assert np.all(tr.v[scan] >= offset - 1e-9)

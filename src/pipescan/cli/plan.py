@@ -86,6 +86,7 @@ def _progress_bar() -> tuple[Callable[[int, int], None], Callable[[], None]]:
 
 def _plan(args: argparse.Namespace) -> int:
     from pipescan.config import load_config
+    from pipescan.errors import InputError
     from pipescan.export import write_report_json, write_trajectory_csv
     from pipescan.planner import plan_scan
 
@@ -97,11 +98,14 @@ def _plan(args: argparse.Namespace) -> int:
         close()
 
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    written = [
-        write_trajectory_csv(plan.trajectory, out / "trajectory.csv"),
-        write_report_json(plan.report, out / "report.json"),
-    ]
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        written = [
+            write_trajectory_csv(plan.trajectory, out / "trajectory.csv"),
+            write_report_json(plan.report, out / "report.json"),
+        ]
+    except OSError as exc:
+        raise InputError(f"-o {out}: cannot write the plan there: {exc.strerror or exc}") from None
     if not args.no_plots:
         from pipescan.plotting.plan import write_plan_figures
 
