@@ -378,3 +378,31 @@ def test_random_scans_fk_and_surface(weld, start, span, offset, pattern):
     surface = plan.weld.surface(plan.path.side)
     np.testing.assert_allclose(surface.distance(tr.x[scan, :3]), 0.0, atol=1e-6)
     assert np.all(tr.v[scan] >= offset - 1e-9)
+
+
+@pytest.mark.parametrize(
+    "weld, side",
+    [("circumferential", "above"), ("circumferential", "below"), ("elbow", "pipe"),
+     ("branch", "run"), ("branch", "branch"), ("longitudinal", "ccw"), ("longitudinal", "cw")],
+)  # fmt: skip
+def test_sweeps_follow_their_sweep_curves(weld, side):
+    """Independent geometry of the sweep curves: vertical planes through z0 at the foot's
+    azimuth (girth and branch welds), circles of constant height (the seam)."""
+    plan = planned(weld, side, "meander")
+    tr = plan.trajectory
+    feet = plan.path.feet
+    n_sweep = 0
+    for i, kind in enumerate(tr.kinds):
+        sel = tr.segment == i
+        if kind is not SegmentKind.SWEEP:
+            continue
+        pts = tr.x[sel, :3]
+        foot = feet[n_sweep]
+        n_sweep += 1
+        if weld == "longitudinal":
+            np.testing.assert_allclose(pts[:, 2], foot, atol=1e-9)  # at the foot's height
+            np.testing.assert_allclose(np.hypot(pts[:, 0], pts[:, 1]), 0.30, atol=1e-9)
+        else:
+            azimuth = np.arctan2(pts[:, 1], pts[:, 0])
+            np.testing.assert_allclose(np.angle(np.exp(1j * (azimuth - foot))), 0.0, atol=1e-9)
+    assert n_sweep == len(feet)
