@@ -254,7 +254,10 @@ def urdf_from_design(
     lo = [_check_finite(f"limits.position_min[{i}]", v) for i, v in enumerate(limits.position_min)]
     hi = [_check_finite(f"limits.position_max[{i}]", v) for i, v in enumerate(limits.position_max)]
     vel = [_check_finite(f"limits.velocity[{i}]", v) for i, v in enumerate(limits.velocity)]
-    eff_seq = [float(effort)] * 4 if np.ndim(effort) == 0 else [float(e) for e in effort]  # type: ignore[arg-type]
+    if isinstance(effort, Sequence) or np.ndim(effort) > 0:
+        eff_seq = [float(e) for e in np.ravel(np.asarray(effort, dtype=float))]
+    else:
+        eff_seq = [float(effort)] * 4
     if len(eff_seq) != 4:
         raise InputError(f"effort: expected 1 or 4 values, got {len(eff_seq)}")
     for i, e in enumerate(eff_seq):

@@ -69,6 +69,7 @@ def _palette_writer() -> type:
 
     class PaletteWriter(PillowWriter):
         _palette: Image.Image | None = None
+        _frames: list[Image.Image]  # PillowWriter's frame list, filled between setup and finish
 
         def _quantize(self, frame: Image.Image) -> Image.Image:
             if self._palette is None:

@@ -27,6 +27,7 @@ from pipescan.urdf import link_points
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
+    from mpl_toolkits.mplot3d.axes3d import Axes3D
 
     from pipescan.planner import Plan
 
@@ -149,7 +150,7 @@ def _meshes(weld: Any) -> list[tuple[str, Any, Any, Any]]:
 
 
 def draw_pipes(
-    ax: Axes,
+    ax: Axes3D,
     weld: Any,
     *,
     alpha: float = 0.16,
@@ -182,7 +183,7 @@ def draw_pipes(
     return artists
 
 
-def draw_centreline(ax: Axes, weld: Any, *, n: int = 400, clip: bool = False) -> Any:
+def draw_centreline(ax: Axes3D, weld: Any, *, n: int = 400, clip: bool = False) -> Any:
     """The weld centreline over its parameter interval (``clip``: hidden outside the limits)."""
     curve = weld.centreline
     u0, u1 = curve.interval
@@ -192,7 +193,7 @@ def draw_centreline(ax: Axes, weld: Any, *, n: int = 400, clip: bool = False) ->
 
 
 def draw_path(
-    ax: Axes,
+    ax: Axes3D,
     traj: Any,
     *,
     lw: float = 1.3,
@@ -221,7 +222,7 @@ def draw_path(
 
 
 def draw_manipulator(
-    ax: Axes, design: Any, q: NDArray[np.float64], *, gid: str | None = None, alpha: float = 1.0
+    ax: Axes3D, design: Any, q: NDArray[np.float64], *, gid: str | None = None, alpha: float = 1.0
 ) -> list[Any]:
     """The arm at configuration ``q`` as thick lines and joint markers (from :func:`link_points`).
 
@@ -273,7 +274,7 @@ def clamp_ring(design: Any, n: int = 120) -> NDArray[np.float64]:
     return np.stack([design.a1 * np.cos(a), design.a1 * np.sin(a), np.zeros(n)], axis=-1)
 
 
-def draw_singular_varieties(ax: Axes, plan: Plan, z_range: tuple[float, float]) -> None:
+def draw_singular_varieties(ax: Axes3D, plan: Plan, z_range: tuple[float, float]) -> None:
     """Type-1 cylinder (radius ``|zk|``) over the scene's Z range and type-2 circles for the
     orientations the scan uses (paper eqs. 17 and 18)."""
     from pipescan.singularity import type2_circle
@@ -323,7 +324,7 @@ def draw_singular_varieties(ax: Axes, plan: Plan, z_range: tuple[float, float]) 
 
 
 def _set_equal_3d(
-    ax: Axes, points: NDArray[np.float64], pad: float = 0.04, zoom: float = 1.0
+    ax: Axes3D, points: NDArray[np.float64], pad: float = 0.04, zoom: float = 1.0
 ) -> None:
     """Limits around ``points`` (k, 3) with one scale on all three axes (equal aspect)."""
     lo, hi = points.min(axis=0), points.max(axis=0)
@@ -332,10 +333,10 @@ def _set_equal_3d(
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
-    ax.set_box_aspect(tuple(hi - lo), zoom=zoom)
+    ax.set_box_aspect((float(hi[0] - lo[0]), float(hi[1] - lo[1]), float(hi[2] - lo[2])), zoom=zoom)
 
 
-def _label_3d(ax: Axes) -> None:
+def _label_3d(ax: Axes3D) -> None:
     ax.set_xlabel("X [m]", labelpad=6)
     ax.set_ylabel("Y [m]", labelpad=6)
     ax.set_zlabel("Z [m]", labelpad=6)
@@ -358,7 +359,7 @@ def view_azimuth(lo: NDArray[np.float64], hi: NDArray[np.float64]) -> float:
     return math.degrees(math.atan2(mid[1], mid[0])) + 35.0
 
 
-def frame_scene(ax: Axes, plan: Plan, extra: NDArray[np.float64]) -> None:
+def frame_scene(ax: Axes3D, plan: Plan, extra: NDArray[np.float64]) -> None:
     """Equal-aspect limits around the pipes, the path, the clamp ring and ``extra`` points
     (k, 3), and the camera looking at the scan."""
     meshes = _meshes(plan.weld)
@@ -408,7 +409,8 @@ def _closeup_meshes(
         if r1 - r0 < 2 or c1 - c0 < 2:
             continue
         factor = int(min(max(math.ceil(step / (span / facets)), 1), 12))
-        out.append((label, *(_refine(g[r0:r1, c0:c1], factor) for g in (x, y, z))))
+        gx, gy, gz = (_refine(g[r0:r1, c0:c1], factor) for g in (x, y, z))
+        out.append((label, gx, gy, gz))
     return out
 
 
