@@ -31,7 +31,15 @@ from pipescan.errors import ConfigError, PipescanError
 from pipescan.manipulator import Design, JointLimits, Manipulator
 from pipescan.scan import Pattern, ScanSpec
 from pipescan.trajectory import MotionSpec
-from pipescan.welds import WELD_TYPES, Side, Weld
+from pipescan.welds import (
+    WELD_TYPES,
+    BranchWeld,
+    CircumferentialWeld,
+    ElbowWeld,
+    LongitudinalWeld,
+    Side,
+    Weld,
+)
 
 __all__ = [
     "PlanConfig",
@@ -85,35 +93,36 @@ class LimitsTable(_Table):
     jerk: _FourPositive = Field(default_factory=lambda: list(_LIMITS.jerk))
 
 
+# The weld keys' defaults are the weld classes' own (the documented default geometry).
 class CircumferentialTable(_Table):
     type: Literal["circumferential"] = "circumferential"
-    radius: _Positive = 0.30
-    z_weld: float = -0.40
+    radius: _Positive = CircumferentialWeld.radius
+    z_weld: float = CircumferentialWeld.z_weld
 
 
 class LongitudinalTable(_Table):
     type: Literal["longitudinal"] = "longitudinal"
-    radius: _Positive = 0.30
-    azimuth: float = 0.0
-    z_start: float = -0.60
-    z_end: float = -0.30
+    radius: _Positive = LongitudinalWeld.radius
+    azimuth: float = LongitudinalWeld.azimuth
+    z_start: float = LongitudinalWeld.z_start
+    z_end: float = LongitudinalWeld.z_end
 
 
 class ElbowTable(_Table):
     type: Literal["elbow"] = "elbow"
-    radius: _Positive = 0.30
-    bend_radius: _Positive = 0.45
-    bend_azimuth: float = 0.0
-    bend_angle: Annotated[float, Field(gt=0.0, le=math.pi)] = math.pi / 2
-    z_weld: float = -0.35
+    radius: _Positive = ElbowWeld.radius
+    bend_radius: _Positive = ElbowWeld.bend_radius
+    bend_azimuth: float = ElbowWeld.bend_azimuth
+    bend_angle: Annotated[float, Field(gt=0.0, le=math.pi)] = ElbowWeld.bend_angle
+    z_weld: float = ElbowWeld.z_weld
 
 
 class BranchTable(_Table):
     type: Literal["branch"] = "branch"
-    r1: _Positive = 0.30
-    r2: _Positive = 0.35
-    z0k: float = -0.80
-    gamma: float = 0.0
+    r1: _Positive = BranchWeld.r1
+    r2: _Positive = BranchWeld.r2
+    z0k: float = BranchWeld.z0k
+    gamma: float = BranchWeld.gamma
 
 
 _WELD_TABLES: dict[str, type[_Table]] = {

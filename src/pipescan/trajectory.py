@@ -31,7 +31,6 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -41,7 +40,7 @@ from pipescan.curves import Curve, Line
 from pipescan.errors import InputError
 from pipescan.manipulator import Manipulator
 from pipescan.profile import MotionProfile, check_limit, joint_move, path_profile
-from pipescan.segments import PathSegment, SegmentKind, Surface
+from pipescan.segments import PathSegment, SegmentKind, Surface, WeldCoordinates
 
 __all__ = [
     "KIND_CODES",
@@ -271,7 +270,7 @@ class _CartesianPiece:
     length: float
     surface: Surface
     profile: MotionProfile
-    coordinates: Any = None  # WeldCoordinates, or None for touch-down / lift-off
+    coordinates: WeldCoordinates | None = None  # None for touch-down / lift-off
     # Touch-down and lift-off lines: the normal they run along (for the tilt); phi is held.
     fixed_normal: FloatArray | None = None
 
