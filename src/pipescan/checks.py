@@ -235,12 +235,12 @@ def check_trajectory(
         check: str,
         excess: NDArray[np.float64],
         values: NDArray[np.float64],
-        limit: float | NDArray[np.float64],
+        limit: float,
         what: str,
         joint: str | None = None,
     ) -> None:
         for k in _worst_per_segment(excess, seg):
-            lk = float(limit[k]) if isinstance(limit, np.ndarray) else float(limit)
+            lk = float(limit)
             vk = float(values[k])
             violations.append(
                 Violation(
