@@ -129,3 +129,16 @@ def test_output_path_that_is_a_file_is_bad_input(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1
     assert "cannot write the plan there" in err[0] and str(blocker) in err[0]
+
+
+def test_builtin_default_plan_passes_every_check(tmp_path, capsys):
+    out = tmp_path / "out"
+    rc = main(["plan", "--no-plots", "-o", str(out)])
+    text = capsys.readouterr().out
+    assert rc == 0, text
+    report = json.loads((out / "report.json").read_text())
+    assert report["ok"] is True and report["violations"] == []
+    assert report["weld"] == {"type": "branch", "r1": 0.3, "r2": 0.35, "z0k": -0.8, "gamma": 0.0}
+    assert report["scan"]["pattern"] == "meander" and report["scan"]["side"] == "run"
+    assert report["max_tilt_deg"] <= report["checks"]["tilt_limit_deg"]
+    assert "<built-in default>" in text
