@@ -99,7 +99,9 @@ def _scan_mask(traj: Any) -> NDArray[np.bool_]:
     return scan_segments[np.asarray(traj.segment, dtype=int)]
 
 
-def pose_indices(plan: Plan, n: int = SCENE_POSES) -> NDArray[np.intp]:
+def pose_indices(
+    plan: Plan, n: int = SCENE_POSES, *, facing: float | None = None
+) -> NDArray[np.intp]:
     """Sample indices of the poses the 3D scene draws: spread evenly over the scan in time.
 
     Parameters
@@ -108,6 +110,10 @@ def pose_indices(plan: Plan, n: int = SCENE_POSES) -> NDArray[np.intp]:
         The plan.
     n : int
         Number of poses.
+    facing : float, optional
+        Camera azimuth [deg]. If given, only scan samples whose transducer point lies within
+        75 deg of it (on the side of the pipe facing the camera) are chosen from, when there
+        are at least ``n`` of them.
 
     Returns
     -------
@@ -119,6 +125,12 @@ def pose_indices(plan: Plan, n: int = SCENE_POSES) -> NDArray[np.intp]:
     idx = np.flatnonzero(_scan_mask(traj))
     if idx.size == 0:
         idx = np.arange(len(traj.t))
+    if facing is not None:
+        x = np.asarray(traj.x)[idx]
+        off = np.angle(np.exp(1j * (np.arctan2(x[:, 1], x[:, 0]) - math.radians(facing))))
+        front = idx[np.abs(off) <= math.radians(75.0)]
+        if front.size >= n:
+            idx = front
     picks = np.linspace(0, idx.size - 1, n).round().astype(int)
     return idx[picks]
 
@@ -386,7 +398,7 @@ def _refine(grid: NDArray[np.float64], factor: int) -> NDArray[np.float64]:
 
 
 def _closeup_meshes(
-    weld: Any, lo: NDArray[np.float64], hi: NDArray[np.float64], facets: int = 36
+    weld: Any, lo: NDArray[np.float64], hi: NDArray[np.float64], facets: int = 24
 ) -> list[tuple[str, Any, Any, Any]]:
     """The part of each pipe mesh near the box ``lo..hi``, refined to about ``facets`` facets
     across the box (so that clipping to the axes does not leave holes)."""
@@ -458,7 +470,7 @@ def scene_figure(plan: Plan, *, poses: int = SCENE_POSES) -> Figure:
     ax.plot(
         *ring.T, color="#303030", lw=1.0, ls="--", label=f"joint-2 ring (a1 = {design.a1:.2f} m)"
     )
-    idx = pose_indices(plan, poses)
+    idx = pose_indices(plan, poses, facing=view_azimuth(*scan_region(traj)))
     for i in idx:
         draw_manipulator(ax, design, q[i], gid=f"manipulator-pose-{int(i)}")
     ax.plot([], [], [], color="#303030", lw=3.2, label=f"manipulator at {len(idx)} poses")
@@ -484,7 +496,7 @@ def scene_figure(plan: Plan, *, poses: int = SCENE_POSES) -> Figure:
             color=_PIPE_COLOURS[i % len(_PIPE_COLOURS)],
             alpha=0.22,
             linewidth=0.2,
-            edgecolor=(0.45, 0.5, 0.6, 0.07),
+            edgecolor=(0.45, 0.5, 0.6, 0.05),
             rcount=mx.shape[0],
             ccount=mx.shape[1],
             shade=False,
