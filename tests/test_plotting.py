@@ -9,6 +9,8 @@ import sys
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from PIL import Image
 
 from pipescan.config import config_from_dict
@@ -67,6 +69,13 @@ def test_meander_figures_are_real_pngs(meander_plan, tmp_path):
     for p in written:
         _check_png(p, _SIZES[p.name])
     assert sorted(p.name for p in out.iterdir()) == sorted(_SIZES)  # no temp files left
+
+
+def test_pictures_into_a_file_path_is_bad_input(simple_plan, tmp_path):
+    target = tmp_path / "not-a-dir"
+    target.write_text("x", encoding="utf-8")
+    with pytest.raises(InputError, match=r"pictures: '.*not-a-dir' exists and is not a directory"):
+        write_plan_figures(simple_plan, target)
 
 
 def test_simple_scan_has_no_spacing_figure(simple_plan, tmp_path):
@@ -188,6 +197,22 @@ def test_frame_samples():
 def test_frame_samples_bad_input(kwargs, match):
     with pytest.raises(InputError, match=match):
         frame_samples(np.arange(10.0), **kwargs)
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(
+    n=st.integers(2, 5000),
+    dt=st.floats(1e-3, 0.5),
+    fps=st.floats(1.0, 30.0),
+    seconds=st.floats(0.5, 40.0),
+)
+def test_frame_samples_properties(n, dt, fps, seconds):
+    t = np.arange(n) * dt
+    idx = frame_samples(t, fps=fps, seconds=seconds)
+    assert idx[0] == 0 and idx[-1] == n - 1
+    assert np.all(np.diff(idx) > 0)  # increasing: no frame shown twice, none out of order
+    playing = min(seconds, t[-1])
+    assert 2 <= idx.size <= min(n, round(playing * fps) + 1) or idx.size == 2
 
 
 def test_frame_samples_empty_times():

@@ -9,6 +9,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 import yourdfpy
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from pipescan.cli import main
 from pipescan.errors import InputError
@@ -213,3 +215,26 @@ def test_cli_uses_the_config_design_and_limits(tmp_path):
     design = Design(a1=0.5, a4=0.10, xk=0.05, yk=0.0, zk=-0.01, phik=0.2)
     ref = _closed_form(design, q)
     np.testing.assert_allclose(robot.get_transform("transducer")[:3, 3], ref[:3], atol=1e-12)
+
+
+@settings(max_examples=80, deadline=None, derandomize=True)
+@given(
+    q=st.lists(st.floats(-7.0, 7.0), min_size=4, max_size=4),
+    offsets=st.lists(st.floats(-0.3, 0.3), min_size=4, max_size=4),
+    phik=st.floats(-3.0, 3.0),
+)
+def test_link_points_follow_the_chain_geometry(q, offsets, phik):
+    xk, yk, zk, a4 = offsets
+    design = Design(a1=0.45, a4=abs(a4) + 0.01, xk=xk, yk=yk, zk=zk, phik=phik)
+    qa = np.array(q)
+    p = link_points(design, qa)
+    seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    # the links have the design's lengths: a1, |d3|, |a4 + xk|, |zk|, |yk|
+    expected = [design.a1, abs(qa[2]), abs(design.a4 + xk), abs(zk), abs(yk)]
+    np.testing.assert_allclose(seg, expected, rtol=0, atol=1e-12)
+    assert p[0].tolist() == [0.0, 0.0, 0.0] and abs(p[1, 2]) < 1e-15  # joint 2 in the base plane
+    # the zk offset runs along the joint-2 axis Rz(theta1) y0, out of the arm plane
+    y_axis = np.array([-np.sin(qa[0]), np.cos(qa[0]), 0.0])
+    np.testing.assert_allclose(p[4] - p[3], zk * y_axis, atol=1e-12)
+    forward = Manipulator(design, Manipulator.default().limits).forward(qa)
+    np.testing.assert_allclose(p[-1], forward[:3], atol=1e-12)

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from pipescan.errors import InputError
 from pipescan.export import atomic_writer
 from pipescan.segments import SegmentKind
 from pipescan.urdf import link_points
@@ -782,8 +783,15 @@ def write_plan_figures(plan: Plan, out_dir: str | os.PathLike[str]) -> list[Path
     -------
     list of Path
         The files written, in the order above.
+
+    Raises
+    ------
+    InputError
+        If ``out_dir`` exists and is not a directory.
     """
     out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"pictures: {str(out)!r} exists and is not a directory")
     out.mkdir(parents=True, exist_ok=True)
     written = [
         save_figure(scene_figure(plan), out / "scene.png"),
