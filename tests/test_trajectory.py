@@ -406,3 +406,22 @@ def test_sweeps_follow_their_sweep_curves(weld, side):
             azimuth = np.arctan2(pts[:, 1], pts[:, 0])
             np.testing.assert_allclose(np.angle(np.exp(1j * (azimuth - foot))), 0.0, atol=1e-9)
     assert n_sweep == len(feet)
+
+
+@pytest.mark.parametrize("start", [2.0, 3.0, -3.0])
+def test_full_turn_from_any_start_keeps_theta1_inside_its_limits(start):
+    """A full turn whose first foot is far from theta1 = 0 is taken at the 2 pi-equivalent that
+    fits the theta1 range (otherwise, from 2.0 rad, it would end above the +7 rad limit)."""
+    cfg = config_from_dict(
+        {
+            "weld": {"type": "circumferential"},
+            "scan": {"pattern": "simple", "start_angle": start},
+            "motion": {"sample_time": 0.02},
+        }
+    )
+    plan = plan_scan(cfg)
+    limits = plan.manipulator.limits
+    theta1 = plan.trajectory.q[:, 0]
+    assert theta1.max() - theta1.min() > 2 * np.pi - 0.1  # it really is a full turn
+    assert limits.position_min[0] <= theta1.min() and theta1.max() <= limits.position_max[0]
+    assert plan.report.ok, plan.report.violations

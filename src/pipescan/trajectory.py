@@ -421,6 +421,29 @@ def _limits(manipulator: Manipulator) -> tuple[FloatArray, FloatArray, FloatArra
     )
 
 
+def _theta1_turn_offset(
+    manipulator: Manipulator, segments: Sequence[PathSegment], theta1_start: float
+) -> float:
+    """The multiple of ``2 pi`` to add to the scan's starting ``theta1`` so that it fits the limits.
+
+    The scan's ``theta1`` trace is estimated from a few points per segment (unwrapped in time
+    order). Of the shifts ``2 pi k`` that keep the whole trace inside the ``theta1`` position
+    limits, the one nearest ``k = 0`` is taken; when none fits, ``0`` (the checks then report
+    the violation).
+    """
+    pts = np.concatenate([seg.curve.point(np.linspace(*seg.curve.interval, 9)) for seg in segments])
+    trace = np.unwrap(manipulator.arm_azimuth(pts))
+    trace += theta1_start - trace[0]
+    lo, hi = float(trace.min()), float(trace.max())
+    t_min = float(manipulator.limits.position_min[0])
+    t_max = float(manipulator.limits.position_max[0])
+    for k in sorted(range(-3, 4), key=abs):
+        shift = 2.0 * np.pi * k
+        if t_min <= lo + shift and hi + shift <= t_max:
+            return shift
+    return 0.0
+
+
 def build_trajectory(
     manipulator: Manipulator,
     segments: Sequence[PathSegment],
@@ -469,6 +492,7 @@ def build_trajectory(
     phi_first = float(orientation_from_normal(manipulator, p_first, n_first))
     standoff_x = np.append(p_first - motion.standoff * n_first, phi_first)
     q_standoff = np.asarray(manipulator.inverse(standoff_x, near=home), dtype=float)
+    q_standoff[0] += _theta1_turn_offset(manipulator, segments, float(q_standoff[0]))
     phi_standoff = float(manipulator.forward(q_standoff)[3])  # phi_first + 2 pi k, near home
 
     touch = Line(standoff_x[:3], p_first)
