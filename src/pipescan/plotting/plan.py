@@ -354,6 +354,10 @@ def _label_3d(ax: Axes3D) -> None:
     ax.set_ylabel("Y [m]", labelpad=6)
     ax.set_zlabel("Z [m]", labelpad=6)
     ax.tick_params(labelsize=7, pad=1)
+    from matplotlib.ticker import MaxNLocator
+
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(6))
 
 
 def scan_region(traj: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -485,9 +489,9 @@ def scene_figure(plan: Plan, *, poses: int = SCENE_POSES) -> Figure:
     # close-up of the scan region
     ax2 = fig.add_subplot(1, 2, 2, projection="3d", computed_zorder=False)
     lo, hi = scan_region(traj)
-    # a box around the scan, no axis squashed to less than 0.4 of the longest
+    # a box around the scan, no axis squashed to less than 0.55 of the longest
     half = 0.5 * (hi - lo)
-    half = np.maximum(half, 0.4 * max(float(half.max()), 0.01)) * 1.15
+    half = np.maximum(half, 0.55 * max(float(half.max()), 0.01)) * 1.15
     box_lo, box_hi = 0.5 * (lo + hi) - half, 0.5 * (lo + hi) + half
     for i, (_, mx, my, mz) in enumerate(_closeup_meshes(plan.weld, box_lo, box_hi)):
         ax2.plot_surface(
@@ -510,11 +514,11 @@ def scene_figure(plan: Plan, *, poses: int = SCENE_POSES) -> Figure:
     cl = np.where(inside[:, None], cl, np.nan)
     ax2.plot(cl[:, 0], cl[:, 1], cl[:, 2], color="#d62728", lw=2.2, label="weld centreline")
     draw_path(ax2, traj, lw=1.4, kinds=_SCAN_KINDS)
-    _set_equal_3d(ax2, np.stack([box_lo, box_hi]), pad=0.0)
+    _set_equal_3d(ax2, np.stack([box_lo, box_hi]), pad=0.0, zoom=0.9)
     ax2.view_init(elev=20, azim=view_azimuth(lo, hi) - 10)
     _label_3d(ax2)
     ax2.set_title("Scan path on the weld (close-up), by segment kind", fontsize=11)
-    ax2.legend(loc="upper center", fontsize=8, framealpha=0.9, ncol=4, bbox_to_anchor=(0.5, -0.02))
+    ax2.legend(loc="upper center", fontsize=8, framealpha=0.9, ncol=4, bbox_to_anchor=(0.5, -0.05))
     fig.subplots_adjust(left=0.0, right=0.98, bottom=0.15, top=0.92, wspace=0.02)
     return fig
 
