@@ -100,6 +100,9 @@ def test_joint_types_axes_and_limits(tmp_path):
         assert lim.velocity == float(m.limits.velocity[i])
     fixed = [j for j in joints if j.type == "fixed"]
     assert [j.child for j in fixed] == ["transducer"]
+    assert robot.validate()  # yourdfpy's own consistency checks
+    # every link but the bare frames has visual geometry (it shows in RViz): 8 shapes in all
+    assert len(robot.scene.geometry) == 8
 
 
 def test_text_reads_back_exactly():
