@@ -101,7 +101,7 @@ def test_joint_types_axes_and_limits(tmp_path):
     fixed = [j for j in joints if j.type == "fixed"]
     assert [j.child for j in fixed] == ["transducer"]
     assert robot.validate()  # yourdfpy's own consistency checks
-    # every link but the bare frames has visual geometry (it shows in RViz): 8 shapes in all
+    # every link has visual geometry, so the model shows in RViz: 8 shapes in all
     assert len(robot.scene.geometry) == 8
 
 
