@@ -546,7 +546,8 @@ def _shade_segments(ax: Axes, traj: Any) -> None:
 
 def _limit_lines(ax: Axes, values: NDArray[np.float64], limits: Sequence[float], unit: str) -> None:
     """Dashed limit lines; a limit far outside the data is named in a note, not drawn."""
-    vmin, vmax = float(np.min(values)), float(np.max(values))
+    finite = values[np.isfinite(values)]
+    vmin, vmax = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 0.0)
     span = max(vmax - vmin, 1e-9)
     lo_view, hi_view = vmin - 0.8 * span, vmax + 0.8 * span
     off = []
@@ -664,7 +665,7 @@ def margins_figure(plan: Plan) -> Figure:
             ax.axhline(
                 thr, color="#d62728", ls="--", lw=1.0, label=f"threshold checks.{key} = {thr:g} m"
             )
-        i = int(np.argmin(vals))
+        i = int(np.nanargmin(vals))
         ax.plot(
             t[i],
             vals[i],
