@@ -212,10 +212,20 @@ def test_forward_matches_transform_chain_on_random_designs():
         np.testing.assert_allclose(x[:, 3], q[:, 1] + q[:, 3] + d.phik, rtol=0, atol=1e-15)
 
 
-def test_forward_home_by_hand():
+def test_forward_by_hand():
     # theta2 = pi: d3 straight down; rho = a1 - (xk + a4); phi = pi (axis radially inward)
-    x = Manipulator.default().forward(DEFAULT_HOME)
+    x = Manipulator.default().forward([0.0, math.pi, 0.30, 0.0])
     np.testing.assert_allclose(x, [0.45 - 0.15, 0.02, -0.30, math.pi], atol=1e-15)
+
+
+def test_forward_home_by_hand():
+    # home (0, pi - 0.2, 0.30, 0.2): the slide leans out by 0.2 rad, the end link stays
+    # horizontal (g = pi), so rho = a1 + d3 sin(0.2) - (xk + a4) and Z = -d3 cos(0.2)
+    assert DEFAULT_HOME == (0.0, math.pi - 0.2, 0.30, 0.2)
+    x = Manipulator.default().forward(DEFAULT_HOME)
+    rho = 0.45 + 0.30 * math.sin(0.2) - 0.15
+    np.testing.assert_allclose(x, [rho, 0.02, -0.30 * math.cos(0.2), math.pi], atol=1e-15)
+    assert math.hypot(x[0], x[1]) - 0.30 > 0.05  # parked clear of the default pipe
 
 
 # ------------------------------------------------------------------------------------------

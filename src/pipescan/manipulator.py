@@ -63,7 +63,7 @@ TASK_NAMES: tuple[str, str, str, str] = ("X", "Y", "Z", "phi")
 """Component order of every ``x`` array."""
 BRANCHES: tuple[tuple[int, int], ...] = ((1, 1), (1, -1), (-1, 1), (-1, -1))
 """The four inverse branches ``(sV, sd)`` in the order :func:`inverse_all` returns them."""
-DEFAULT_HOME: tuple[float, float, float, float] = (0.0, math.pi, 0.30, 0.0)
+DEFAULT_HOME: tuple[float, float, float, float] = (0.0, math.pi - 0.2, 0.30, 0.2)
 """Default home configuration [rad, rad, m, rad]: arm at azimuth 0, slide straight down."""
 DEFAULT_SINGULAR_TOL = 1e-9
 """Default tolerance [m] on ``|d3|`` and ``|rho|`` below which a pose is exactly singular."""

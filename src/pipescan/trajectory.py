@@ -93,7 +93,7 @@ class MotionSpec:
     acceleration: float = 0.2
     jerk: float = 1.5
     sample_time: float = 0.004
-    home: tuple[float, float, float, float] = (0.0, float(np.pi), 0.30, 0.0)
+    home: tuple[float, float, float, float] = (0.0, float(np.pi) - 0.2, 0.30, 0.2)
     standoff: float = 0.02
 
     def __post_init__(self) -> None:
