@@ -1,12 +1,26 @@
 """pipescan: scan planning for a 4-DoF RRPR pipe-weld inspection manipulator.
 
-The public names are re-exported here; see ``README.md`` and ``docs/`` for the conventions.
+The pipeline runs one way: a config (:func:`load_config`) becomes a plan (:func:`plan_scan`)
+whose trajectory and report are written by :mod:`pipescan.export`. The kinematic model is
+:class:`Manipulator`; the weld geometry lives in :mod:`pipescan.welds` and the scan patterns in
+:mod:`pipescan.scan`. Pictures are in :mod:`pipescan.plotting`, imported only when used.
+See ``README.md`` and ``docs/`` for the conventions.
 """
 
 from __future__ import annotations
 
 import logging
 
+from pipescan.arclength import (
+    ArcLengthMethod,
+    Spacing,
+    SpacingMode,
+    arc_length,
+    parameter_at_arc_length,
+    spacing_parameters,
+)
+from pipescan.checks import ChecksSpec, Report, Violation
+from pipescan.config import PlanConfig, config_from_dict, config_from_text, load_config
 from pipescan.curves import (
     CircleArc,
     Curve,
@@ -25,6 +39,14 @@ from pipescan.errors import (
     SingularityError,
     UnreachableError,
 )
+from pipescan.export import write_report_json, write_trajectory_csv
+from pipescan.manipulator import BRANCHES, DEFAULT_HOME, Design, JointLimits, Manipulator
+from pipescan.planner import Plan, plan_scan
+from pipescan.scan import Pattern, ScanPath, ScanSpec, build_scan
+from pipescan.segments import PathSegment, SegmentKind
+from pipescan.singularity import SingularityType, classify
+from pipescan.trajectory import MotionSpec, Trajectory
+from pipescan.welds import BranchWeld, CircumferentialWeld, ElbowWeld, LongitudinalWeld, Side
 
 __version__ = "0.1.0"
 
@@ -32,18 +54,60 @@ logging.getLogger(__name__).addHandler(logging.NullHandler())
 
 __all__ = [
     "__version__",
-    "CircleArc",
-    "ConfigError",
-    "Curve",
-    "CylinderIntersection",
-    "InputError",
-    "LimitError",
-    "Line",
+    # errors
     "PipescanError",
-    "Reversed",
-    "RunPipeSection",
+    "InputError",
+    "ConfigError",
+    "UnreachableError",
     "SingularityError",
+    "LimitError",
+    # kinematics
+    "Design",
+    "JointLimits",
+    "Manipulator",
+    "BRANCHES",
+    "DEFAULT_HOME",
+    "SingularityType",
+    "classify",
+    # curves and arc length
+    "Curve",
+    "Line",
+    "CircleArc",
     "Torus",
     "TorusCircle",
-    "UnreachableError",
+    "CylinderIntersection",
+    "RunPipeSection",
+    "Reversed",
+    "ArcLengthMethod",
+    "SpacingMode",
+    "Spacing",
+    "arc_length",
+    "parameter_at_arc_length",
+    "spacing_parameters",
+    # welds and scans
+    "Side",
+    "CircumferentialWeld",
+    "LongitudinalWeld",
+    "ElbowWeld",
+    "BranchWeld",
+    "Pattern",
+    "ScanSpec",
+    "ScanPath",
+    "build_scan",
+    "PathSegment",
+    "SegmentKind",
+    # planning
+    "MotionSpec",
+    "ChecksSpec",
+    "PlanConfig",
+    "load_config",
+    "config_from_dict",
+    "config_from_text",
+    "Plan",
+    "plan_scan",
+    "Trajectory",
+    "Report",
+    "Violation",
+    "write_trajectory_csv",
+    "write_report_json",
 ]
