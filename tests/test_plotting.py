@@ -231,3 +231,24 @@ def test_modules_import_without_matplotlib():
         "sys.exit(1 if 'matplotlib' in sys.modules else 0)"
     )
     assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0
+
+
+def test_pictures_leave_pyplot_and_the_backend_alone(tmp_path):
+    """Figures live on their own Agg canvas: no pyplot import, no backend switch (notebooks)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, matplotlib\n"
+        "matplotlib.use('svg')\n"
+        "from pipescan import config_from_dict, plan_scan\n"
+        "from pipescan.plotting.plan import write_plan_figures\n"
+        "plan = plan_scan(config_from_dict({'weld': {'type': 'circumferential'},"
+        " 'scan': {'span': 0.2}, 'motion': {'sample_time': 0.05}}))\n"
+        f"paths = write_plan_figures(plan, {str(tmp_path)!r})\n"
+        "assert paths, paths\n"
+        "assert matplotlib.get_backend() == 'svg', matplotlib.get_backend()\n"
+        "assert 'matplotlib.pyplot' not in sys.modules\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr

@@ -3,8 +3,9 @@
 The trajectory is subsampled to a length and frame rate a person watches (by default 20 s at
 15 frames per second, or the plan's real duration when it is shorter); the title shows the
 elapsed plan time. The arm is drawn from :func:`pipescan.urdf.link_points`, the same chain as
-the URDF and the 3D scene. matplotlib (``Agg``) and its Pillow writer are imported only here,
-inside the function; the GIF is written to a temporary file and renamed into place.
+the URDF and the 3D scene. matplotlib (an Agg canvas, outside pyplot) and its Pillow writer
+are imported only here, inside the function; the GIF is written to a temporary file and
+renamed into place.
 """
 
 from __future__ import annotations
@@ -22,12 +23,12 @@ from numpy.typing import NDArray
 from pipescan.errors import InputError
 from pipescan.plotting.plan import (
     KIND_COLOURS,
-    _pyplot,
     _set_equal_3d,
     clamp_ring,
     draw_centreline,
     draw_path,
     draw_pipes,
+    new_figure,
     sample_kinds,
     scan_region,
     view_azimuth,
@@ -170,7 +171,6 @@ def write_animation(
     target = Path(path)
     if not target.parent.is_dir():
         raise InputError(f"animation: directory {str(target.parent)!r} does not exist")
-    plt = _pyplot()
     from matplotlib.ticker import MaxNLocator
 
     writer = _palette_writer()(fps=fps)
@@ -185,7 +185,7 @@ def write_animation(
     duration = float(t[-1] - t[0])
     speedup = duration / max((len(frames) - 1) / float(fps), 1e-12)
 
-    fig = plt.figure(figsize=(8, 6), dpi=dpi)
+    fig = new_figure(figsize=(8, 6), dpi=dpi)
     ax = fig.add_subplot(1, 1, 1, projection="3d", computed_zorder=False)
     fig.subplots_adjust(left=0.0, right=1.0, bottom=0.0, top=0.93)
     draw_pipes(ax, plan.weld, alpha=0.14, counts=(72, 16), clip=True)
@@ -247,6 +247,4 @@ def write_animation(
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
-    finally:
-        plt.close(fig)
     return target

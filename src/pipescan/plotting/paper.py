@@ -47,15 +47,11 @@ def write_paper_figure(comparison: PaperComparison, path: str | os.PathLike[str]
     ----------
     Paper section 3.1.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from pipescan.plotting.plan import new_figure
 
     case = comparison.case
-    fig, axes = plt.subplots(
-        len(comparison.results), 1, figsize=(9.0, 8.0), sharex=True, constrained_layout=True
-    )
+    fig = new_figure(figsize=(9.0, 8.0), layout="constrained")
+    axes = fig.subplots(len(comparison.results), 1, sharex=True)
     for ax, r in zip(np.atleast_1d(axes), comparison.results, strict=True):
         name = r.method.value
         unit, scale = _unit_for(r.e_abs_mm)
@@ -84,5 +80,4 @@ def write_paper_figure(comparison: PaperComparison, path: str | os.PathLike[str]
     target = Path(path)
     with atomic_writer(target, "wb") as fh:
         fig.savefig(fh, format="png", dpi=110)
-    plt.close(fig)
     return target

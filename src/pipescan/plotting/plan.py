@@ -1,6 +1,6 @@
 """The pictures of a scan plan: 3D scene, joint motion, singularity margins, sweep spacing.
 
-matplotlib is imported inside the functions (with the non-interactive ``Agg`` backend), so
+matplotlib is imported inside the functions (figures on their own Agg canvas, outside pyplot), so
 importing this module costs nothing. Every file is written atomically.
 
 The manipulator is drawn from :func:`pipescan.urdf.link_points`, the chain that the URDF
@@ -61,23 +61,24 @@ _PIPE_COLOURS = ("#b0b8c8", "#c8bca8", "#b8c8b0", "#c8b0b8")
 _DPI = 110
 
 
-def _pyplot() -> Any:
-    import matplotlib
+def new_figure(**kwargs: Any) -> Figure:
+    """A matplotlib figure on its own Agg canvas, outside pyplot.
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    The caller's backend and pyplot state are left alone (no ``matplotlib.use``, no figure
+    registered with pyplot), so the pictures can be made from a notebook or a GUI session.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    return plt
+    fig = Figure(**kwargs)
+    FigureCanvasAgg(fig)
+    return fig
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
     """Save ``fig`` as PNG to ``path`` atomically and close it; returns the path."""
-    plt = _pyplot()
     buf = io.BytesIO()
-    try:
-        fig.savefig(buf, format="png", dpi=_DPI)
-    finally:
-        plt.close(fig)
+    fig.savefig(buf, format="png", dpi=_DPI)
     target = Path(path)
     with atomic_writer(target, "wb") as fh:
         fh.write(buf.getvalue())
@@ -455,12 +456,11 @@ def scene_figure(plan: Plan, *, poses: int = SCENE_POSES) -> Figure:
     -------
     matplotlib.figure.Figure
     """
-    plt = _pyplot()
     traj = plan.trajectory
     design = plan.manipulator.design
     x = np.asarray(traj.x)
     q = np.asarray(traj.q)
-    fig = plt.figure(figsize=(15, 8))
+    fig = new_figure(figsize=(15, 8))
     fig.suptitle(
         f"Scan plan: {_weld_name(plan)} weld, {len(traj.kinds)} segments, {traj.duration:.1f} s",
         fontsize=13,
@@ -578,12 +578,12 @@ def joints_figure(plan: Plan) -> Figure:
 
     Angles in degrees (deg, deg/s, deg/s^2), ``d3`` in metres (m, m/s, m/s^2).
     """
-    plt = _pyplot()
     traj = plan.trajectory
     lim = plan.manipulator.limits
     t = np.asarray(traj.t)
     series = (np.asarray(traj.q), np.asarray(traj.dq), np.asarray(traj.ddq))
-    fig, axes = plt.subplots(4, 3, figsize=(15, 10), sharex=True)
+    fig = new_figure(figsize=(15, 10))
+    axes = fig.subplots(4, 3, sharex=True)
     fig.suptitle("Joint positions, speeds and accelerations against time", fontsize=13)
     titles = ("position", "speed", "acceleration")
     for j in range(4):
@@ -609,13 +609,16 @@ def joints_figure(plan: Plan) -> Figure:
                 ax.set_title(titles[c].capitalize(), fontsize=11)
     for c in range(3):
         axes[3, c].set_xlabel("time t [s]")
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Rectangle
+
     handles = [
-        plt.Line2D([], [], color="#1f77b4", lw=1.0, label="joint trajectory"),
-        plt.Line2D([], [], color="#d62728", ls="--", lw=1.0, label="joint limit"),
-        plt.Rectangle(
+        Line2D([], [], color="#1f77b4", lw=1.0, label="joint trajectory"),
+        Line2D([], [], color="#d62728", ls="--", lw=1.0, label="joint limit"),
+        Rectangle(
             (0, 0), 1, 1, color=KIND_COLOURS[SegmentKind.APPROACH], alpha=0.25, label="approach"
         ),
-        plt.Rectangle(
+        Rectangle(
             (0, 0), 1, 1, color=KIND_COLOURS[SegmentKind.RETRACT], alpha=0.25, label="retract"
         ),
     ]
@@ -642,7 +645,6 @@ def margins_figure(plan: Plan) -> Figure:
     """
     from pipescan.singularity import distance_to_type1, distance_to_type2, joint_margins
 
-    plt = _pyplot()
     traj = plan.trajectory
     design = plan.manipulator.design
     t = np.asarray(traj.t)
@@ -651,7 +653,8 @@ def margins_figure(plan: Plan) -> Figure:
     dist1 = np.asarray(distance_to_type1(design, x))
     dist2 = np.asarray(distance_to_type2(design, x))
     tilt = np.degrees(np.asarray(traj.tilt))
-    fig, axes = plt.subplots(4, 1, figsize=(15, 10), sharex=True)
+    fig = new_figure(figsize=(15, 10))
+    axes = fig.subplots(4, 1, sharex=True)
     fig.suptitle("Singularity margins and probe tilt along the trajectory", fontsize=13)
     rows = (
         (d3, "min_d3", r"$|d_3|$ [m]", "type-2 margin $|d_3|$ (prismatic retraction)", 1.0),
@@ -730,11 +733,11 @@ def spacing_figure(plan: Plan) -> Figure | None:
     spacing = getattr(plan.path, "spacing", None)
     if spacing is None or len(np.atleast_1d(spacing.gaps)) == 0:
         return None
-    plt = _pyplot()
     gaps = np.asarray(spacing.gaps, dtype=float)
     d = float(spacing.d)
     err_mm = (gaps - d) * 1e3
-    fig, ax = plt.subplots(figsize=(11, 5))
+    fig = new_figure(figsize=(11, 5))
+    ax = fig.subplots()
     k = np.arange(1, gaps.size + 1)
     ax.bar(
         k, err_mm, color="#1f77b4", width=0.8, label="true gap $-$ d, between sweeps k$-$1 and k"
