@@ -308,7 +308,7 @@ def config_from_dict(data: Mapping[str, Any], *, source: str = "<config>") -> Pl
         valid = ", ".join(repr(t) for t in WELD_TYPE_NAMES)
         raise _config_error("weld.type", f"weld.type: missing (required; one of {valid})")
     wtype = weld_data["type"]
-    if wtype not in _WELD_TABLES:
+    if not isinstance(wtype, str) or wtype not in _WELD_TABLES:
         valid = ", ".join(repr(t) for t in WELD_TYPE_NAMES)
         raise _config_error("weld.type", f"weld.type = {wtype!r}: must be one of {valid}")
     weld_table = _validate("weld", _WELD_TABLES[wtype], weld_data)
