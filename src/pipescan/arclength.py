@@ -40,7 +40,7 @@ import numpy as np
 from numpy.polynomial.legendre import leggauss
 from numpy.typing import ArrayLike, NDArray
 
-from pipescan.curves import Curve
+from pipescan.curves import Curve, Reversed
 from pipescan.errors import InputError
 
 __all__ = [
@@ -172,6 +172,15 @@ def _start_in_range(curve: Curve, u_start: float) -> tuple[float, float]:
         )
     u = min(max(u, a), b)
     return u, u_start - u
+
+
+def _constant_speed(curve: Curve) -> float | None:
+    """The curve's ``constant_speed`` (``|Phi'|`` at every ``u``) if it has one, else None."""
+    speed = getattr(curve, "constant_speed", None)
+    if speed is None:
+        return None
+    speed = float(speed)
+    return speed if math.isfinite(speed) and speed > 0.0 else None
 
 
 # --------------------------------------------------------------------------------------------
@@ -624,6 +633,23 @@ def parameter_at_arc_length(
         res = _check_positive("resolution", resolution)
     u_in, shift = _start_in_range(curve, u_start)
     if method is ArcLengthMethod.EXACT:
+        speed = _constant_speed(curve)
+        if speed is not None:  # lines, circle arcs, torus circles: closed form
+            if not closed:
+                _check_targets_fit("s", s_arr, speed * (curve.interval[1] - u_in))
+                u_end = curve.interval[1] + shift
+                return np.asarray(np.minimum(u_start + s_arr / speed, u_end), dtype=float)
+            return np.asarray(u_start + s_arr / speed, dtype=float)
+        if isinstance(curve, Reversed) and not closed:
+            # Phi_r(u) = Phi(a + b - u): invert the forward curve from the far end, so that a
+            # reversed curve shares the table of the curve it reverses.
+            a, b = curve.interval
+            inner = _table_for(curve.curve)
+            s_end = float(inner.s_at(curve.curve, np.asarray(a + b - u_in)))
+            _check_targets_fit("s", s_arr, s_end)
+            u_fwd = inner.u_at(curve.curve, np.maximum(s_end - s_arr, 0.0))
+            u_rel = np.where(s_arr == 0.0, 0.0, np.maximum((a + b - u_fwd) - u_in, 0.0))
+            return np.asarray(u_start + u_rel, dtype=float)
         table = _table_for(curve)
         length = table.length
         s0 = float(table.s_at(curve, np.asarray(u_in)))

@@ -51,6 +51,10 @@ class Curve(Protocol):
         The value of ``|Phi'(u)|`` that the ``equidistant`` spacing method assumes [m per unit
         of ``u``]: the radius for circles and the branch weld, 1 for curves parametrized by a
         length.
+
+    A curve whose speed ``|Phi'(u)|`` is the same at every ``u`` (lines, circle arcs, torus
+    circles) may also have a ``constant_speed`` attribute, that speed as a float; the arc-length
+    layer then inverts it in closed form, ``u = u_start + s / constant_speed``.
     """
 
     @property
@@ -111,7 +115,9 @@ def _stack(x: ArrayLike, y: ArrayLike, z: ArrayLike) -> NDArray[np.float64]:
 
 @dataclass(frozen=True)
 class Line:
-    """Straight segment from ``start`` to ``end``, parametrized by arc length ``u`` in ``[0, length]``.
+    """Straight segment from ``start`` to ``end``, parametrized by arc length ``u``.
+
+    The parameter interval is ``[0, length]``.
 
     Parameters
     ----------
@@ -149,6 +155,11 @@ class Line:
 
     @property
     def nominal_speed(self) -> float:
+        return 1.0
+
+    @property
+    def constant_speed(self) -> float:
+        """``|Phi'(u)|``, the same at every ``u`` (1: the parameter is the arc length)."""
         return 1.0
 
     def point(self, u: ArrayLike) -> NDArray[np.float64]:
@@ -210,6 +221,11 @@ class CircleArc:
     def nominal_speed(self) -> float:
         return self.radius
 
+    @property
+    def constant_speed(self) -> float:
+        """``|Phi'(u)|``, the same at every ``u``: the radius [m/rad]."""
+        return self.radius
+
     def point(self, u: ArrayLike) -> NDArray[np.float64]:
         u = _params(u)[..., None]
         return self.centre + self.radius * (np.cos(u) * self.e1 + np.sin(u) * self.e2)
@@ -266,14 +282,12 @@ class Torus:
         rb = _positive("Torus.bend_radius", self.bend_radius)
         rt = _positive("Torus.tube_radius", self.tube_radius)
         if rb <= rt:
-            raise InputError(
-                f"Torus.bend_radius must exceed tube_radius, got {rb!r} <= {rt!r}"
-            )
+            raise InputError(f"Torus.bend_radius must exceed tube_radius, got {rb!r} <= {rt!r}")
         object.__setattr__(self, "bend_radius", rb)
         object.__setattr__(self, "tube_radius", rt)
 
     def point(self, theta: ArrayLike, alpha: ArrayLike) -> NDArray[np.float64]:
-        """Surface point at bend angle ``theta`` and tube azimuth ``alpha`` [rad], shape (..., 3)."""
+        """Surface point at bend angle ``theta``, tube azimuth ``alpha`` [rad], shape (..., 3)."""
         theta, alpha = np.broadcast_arrays(_params(theta), _params(alpha))
         theta, alpha = theta[..., None], alpha[..., None]
         ring = self.bend_radius + self.tube_radius * np.cos(alpha)
@@ -287,16 +301,18 @@ class Torus:
         """Unit outward normal at ``(theta, alpha)``, shape (..., 3)."""
         theta, alpha = np.broadcast_arrays(_params(theta), _params(alpha))
         theta, alpha = theta[..., None], alpha[..., None]
-        return np.cos(alpha) * (np.cos(theta) * self.e1 + np.sin(theta) * self.e2) + np.sin(
-            alpha
-        ) * self.e3
+        return (
+            np.cos(alpha) * (np.cos(theta) * self.e1 + np.sin(theta) * self.e2)
+            + np.sin(alpha) * self.e3
+        )
 
 
 @dataclass(frozen=True)
 class TorusCircle:
     """Circle of constant tube azimuth ``alpha`` on a :class:`Torus`, parameter ``theta``.
 
-    Its radius is ``bend_radius + tube_radius cos(alpha)``; ``theta`` runs over ``[theta0, theta1]``.
+    Its radius is ``bend_radius + tube_radius cos(alpha)``; ``theta`` runs over
+    ``[theta0, theta1]``.
     """
 
     torus: Torus
@@ -327,6 +343,11 @@ class TorusCircle:
 
     @property
     def nominal_speed(self) -> float:
+        return self.radius
+
+    @property
+    def constant_speed(self) -> float:
+        """``|Phi'(u)|``, the same at every ``u``: the circle's radius [m/rad]."""
         return self.radius
 
     def point(self, u: ArrayLike) -> NDArray[np.float64]:
@@ -420,7 +441,8 @@ class RunPipeSection:
     Parametrized by the radial distance ``r`` from ``z0`` (not the paper's ellipse angle, which
     degenerates at ``cos(azimuth) = 0``)::
 
-        Phi(r) = [r cos(azimuth + gamma), r sin(azimuth + gamma), z0k + sqrt(r2^2 - r^2 cos^2(azimuth))]
+        Phi(r) = [r cos(azimuth + gamma), r sin(azimuth + gamma),
+                  z0k + sqrt(r2^2 - r^2 cos^2(azimuth))]
 
     At ``cos(azimuth) = 0`` this is exactly a horizontal straight line. The section turns
     vertical at the side of the run pipe, ``r = r2 / |cos(azimuth)|``; ``r_end`` must stay inside.
@@ -463,7 +485,7 @@ class RunPipeSection:
 
     @property
     def side_radius(self) -> float:
-        """Radial distance where the section turns vertical, ``r2 / |cos(azimuth)|`` [m] (inf if 0)."""
+        """Where the section turns vertical, ``r = r2 / |cos(azimuth)|`` [m] (inf if 0)."""
         c = abs(float(np.cos(self.azimuth)))
         return float(self.r2 / c) if c > 0.0 else float("inf")
 
@@ -520,6 +542,12 @@ class Reversed:
     @property
     def nominal_speed(self) -> float:
         return self.curve.nominal_speed
+
+    @property
+    def constant_speed(self) -> float | None:
+        """The reversed curve's ``constant_speed`` (None if it has none)."""
+        speed = getattr(self.curve, "constant_speed", None)
+        return None if speed is None else float(speed)
 
     def _flip(self, u: ArrayLike) -> NDArray[np.float64]:
         a, b = self.curve.interval

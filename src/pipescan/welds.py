@@ -27,6 +27,7 @@ import enum
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
@@ -279,6 +280,11 @@ class AxialLine:
 
     @property
     def nominal_speed(self) -> float:
+        return 1.0
+
+    @property
+    def constant_speed(self) -> float:
+        """``|Phi'(u)|``, the same at every ``u`` (1: the parameter is the height)."""
         return 1.0
 
     @property
@@ -1136,8 +1142,10 @@ class BranchWeld(_WeldBase):
         object.__setattr__(self, "z0k", _check_finite("weld.z0k", self.z0k))
         object.__setattr__(self, "gamma", _check_finite("weld.gamma", self.gamma))
 
-    @property
+    @cached_property
     def centreline(self) -> CylinderIntersection:
+        # One object per weld, so that the arc-length layer's table of it (cached per curve
+        # object) is built once, not at every call of weld_arc_length.
         return CylinderIntersection(self.r1, self.r2, self.z0k, self.gamma)
 
     @property
@@ -1213,22 +1221,8 @@ class BranchWeld(_WeldBase):
         return _oriented(section, _ArcOffset(section, lo), foot, v0, v1)
 
     def _radii(self, foot: float, lo: float, hi: float) -> tuple[float, float]:
-        """Section radii at offsets ``lo < hi``, by the exact arc-length inversion."""
-        from pipescan.arclength import ArcLengthMethod, parameter_at_arc_length
-
-        side_r = RunPipeSection(self.r2, self.z0k, self.gamma, foot, 0.0, 1e-9).side_radius
-        # The inversion needs a section reaching a little beyond r(hi), yet short of the side
-        # where |Phi'| blows up: r(s) <= r1 + s (|Phi'(r)| >= 1), and the closed form says
-        # where r(hi) lies.
-        r_guess = float(self.section_radius(foot, hi))
-        r_end = min(self.r1 + hi + 1e-6, r_guess + 0.5 * (side_r - r_guess))
-        helper = self._section(foot, self.r1, r_end)
-        r = np.asarray(
-            parameter_at_arc_length(
-                helper, self.r1, np.array([lo, hi]), method=ArcLengthMethod.EXACT
-            ),
-            dtype=float,
-        )
+        """Section radii at offsets ``lo < hi`` (closed form of the section's arc length)."""
+        r = self.section_radius(foot, np.array([lo, hi]))
         return float(r[0]) if lo > 0.0 else self.r1, float(r[1])
 
     def _cylinder_coords(
