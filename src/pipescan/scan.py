@@ -209,14 +209,27 @@ class ScanPath:
 
 @dataclass(frozen=True)
 class _SweepCoordinates:
-    """``u`` fixed (the foot's weld arc length), ``v`` from the sweep's offset map."""
+    """``u`` fixed (the foot's weld arc length), ``v`` from the sweep's offset map.
+
+    Given the distance travelled along the sweep, ``v = v0 + travelled`` (outward) or
+    ``v0 - travelled`` (back towards the weld), with no quadrature.
+    """
 
     u: float
     offset: Callable[[ArrayLike], NDArray[np.float64]]
+    v0: float
+    v1: float
 
-    def __call__(self, param: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    def __call__(
+        self, param: ArrayLike, travelled: ArrayLike | None = None
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         p = np.asarray(param, dtype=float)
-        return np.full(p.shape, self.u), np.asarray(self.offset(p), dtype=float)
+        if travelled is None:
+            v = np.asarray(self.offset(p), dtype=float)
+        else:
+            sign = 1.0 if self.v1 >= self.v0 else -1.0
+            v = self.v0 + sign * np.broadcast_to(np.asarray(travelled, dtype=float), p.shape)
+        return np.full(p.shape, self.u), v
 
 
 @dataclass(frozen=True)
@@ -233,7 +246,9 @@ class _AlongCoordinates:
     u_base: float
     v: float
 
-    def __call__(self, param: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    def __call__(
+        self, param: ArrayLike, travelled: ArrayLike | None = None
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         p = np.asarray(param, dtype=float)
         u = self.u_base + np.asarray(self.weld.weld_arc_length(self.base, p), dtype=float)
         return u, np.full(p.shape, self.v)
@@ -355,7 +370,7 @@ def _meander(
                 curve=sweep.curve,
                 length=length,
                 surface=surface,
-                coordinates=_SweepCoordinates(float(u_feet[k]), sweep.offset),
+                coordinates=_SweepCoordinates(float(u_feet[k]), sweep.offset, v0, v1),
                 index=k,
             )
         )

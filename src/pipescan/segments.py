@@ -38,7 +38,7 @@ class Surface(Protocol):
         ...
 
     def distance(self, points: ArrayLike) -> NDArray[np.float64]:
-        """Signed distance of points from the surface [m], positive outside the material, shape (...)."""
+        """Signed distance from the surface [m], positive outside the material, shape (...)."""
         ...
 
 
@@ -48,9 +48,15 @@ class WeldCoordinates(Protocol):
 
     ``u`` is the arc length along the weld centreline from the scan's first foot to the current
     foot; ``v`` the distance from the weld along the sweep curve.
+
+    ``travelled``, when given, is the arc length along the segment's curve from the start of its
+    interval to each ``param`` [m] (same shape); a map may use it instead of integrating
+    (a sweep's ``v`` is its start offset plus or minus the distance travelled).
     """
 
-    def __call__(self, param: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+    def __call__(
+        self, param: ArrayLike, travelled: ArrayLike | None = None
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
 
 
 @dataclass(frozen=True)

@@ -371,7 +371,7 @@ def _sample_cartesian(
     )
     tilt = tilt_angle(manipulator.transducer_axis(q), normals)
     if piece.coordinates is not None:
-        wu, wv = piece.coordinates(u[:-1])
+        wu, wv = piece.coordinates(u[:-1], travelled=s[:-1])
         wu = np.asarray(wu, dtype=float)
         wv = np.asarray(wv, dtype=float)
     else:
