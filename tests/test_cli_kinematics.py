@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from pipescan.cli import main
-from pipescan.manipulator import Manipulator, wrap_angle
+from pipescan.manipulator import DEFAULT_HOME, Manipulator, wrap_angle
 
 HOME = ["0", str(math.pi), "0.3", "0"]
 
@@ -69,8 +69,26 @@ def test_ik_single_branch_round_trip(capsys):
     np.testing.assert_allclose(xr[:3], x[:3], atol=1e-14)
     assert abs(wrap_angle(xr[3] - x[3])) < 1e-14
     assert q[2] > 0
-    # revolute angles nearest home (0, pi, -, 0)
-    assert abs(q[0]) <= math.pi and abs(q[1] - math.pi) <= math.pi and abs(q[3]) <= math.pi
+    # revolute angles: the 2 pi-equivalents nearest the default home
+    for j in (0, 1, 3):
+        assert abs(q[j] - DEFAULT_HOME[j]) <= math.pi
+    assert "nearest home (0, 2.94159, -, 0.2) [rad]" in run(capsys, "ik", *map(str, x))[1]
+
+
+def test_ik_takes_the_angles_nearest_the_home_of_its_config(tmp_path, capsys):
+    cfg = tmp_path / "c.toml"
+    cfg.write_text('[weld]\ntype = "branch"\n[motion]\nhome = [6.0, 2.9, 0.3, 0.2]\n')
+    x = ["0.55", "0.1", "-0.4", "2.8"]
+    code, out, _ = run(capsys, "ik", *x, "--json")
+    q_default = json.loads(out)["solutions"][0]["q"]["theta1"]
+    code, out, _ = run(capsys, "ik", *x, "--json", "--config", str(cfg))
+    assert code == 0
+    q1 = json.loads(out)["solutions"][0]["q"]["theta1"]
+    assert q1 == pytest.approx(q_default + 2 * math.pi, abs=1e-12) and abs(q1 - 6.0) <= math.pi
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[weld]\ntype = ["branch"]\n')
+    code, out, err = run(capsys, "fk", "0", "3", "0.3", "0", "--config", str(bad))
+    assert code == 2 and out == "" and err.count("\n") == 1 and "weld.type" in err
 
 
 def test_ik_all_branches(capsys):
@@ -133,3 +151,15 @@ def test_console_script_exit_code():
     assert proc.returncode == 2
     assert proc.stdout == "" and proc.stderr.startswith("pipescan: error: x = ")
     assert proc.stderr.count("\n") == 1
+
+
+def test_closed_stdout_pipe_is_no_traceback():
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "pipescan", "ik", "0.55", "0.1", "-0.4", "2.8", "--all"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    proc.stdout.close()  # the reader goes away before anything is written
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 141
+    assert "Traceback" not in err and "BrokenPipe" not in err

@@ -4,8 +4,9 @@
 d3 [m], theta4 [rad]``; ``pipescan ik X Y Z PHI`` prints the configuration of a pose
 ``X, Y, Z [m], phi [rad]`` on one branch (``--branch SV SD``, default ``1 1``) or on all four
 (``--all``). Revolute angles of ``ik`` are the ``2 pi``-equivalents nearest the home
-configuration. Both print the singularity margins and whether the joint limits hold;
-``--json`` prints the same as one JSON object. Bad input: one line on stderr, exit 2.
+configuration (``motion.home`` of ``--config CONFIG``, else the default home). Both print the
+singularity margins and whether the joint limits hold; ``--json`` prints the same as one JSON
+object. Bad input: one line on stderr, exit 2.
 """
 
 from __future__ import annotations
@@ -27,17 +28,16 @@ _JOINT_HELP = ("theta1 [rad]", "theta2 [rad]", "d3 [m]", "theta4 [rad]")
 _TASK_HELP = ("X [m]", "Y [m]", "Z [m]", "phi [rad]")
 
 
-def _manipulator(config: str | None) -> Any:
-    """The manipulator of ``config`` (None = the built-in default)."""
-    from pipescan.manipulator import Manipulator
+def _manipulator(config: str | None) -> tuple[Any, tuple[float, ...]]:
+    """The manipulator and home configuration of ``config`` (None = the built-in default)."""
+    from pipescan.manipulator import DEFAULT_HOME, Manipulator
 
     if config is None:
-        return Manipulator.default()
-    try:
-        from pipescan.config import load_config
-    except ImportError:
-        raise InputError(f"--config: {config!r} cannot be read: no config support") from None
-    return load_config(config).manipulator
+        return Manipulator.default(), tuple(DEFAULT_HOME)
+    from pipescan.config import load_config
+
+    loaded = load_config(config)
+    return loaded.manipulator, tuple(loaded.motion.home)
 
 
 def _finite(name: str, value: float) -> float:
@@ -108,7 +108,7 @@ def _print_status(info: dict[str, Any], indent: str = "  ") -> None:
 
 
 def _run_fk(args: argparse.Namespace) -> int:
-    manipulator = _manipulator(args.config)
+    manipulator, _ = _manipulator(args.config)
     q = np.array([_finite(n, getattr(args, n)) for n in ("Q1", "Q2", "Q3", "Q4")])
     info = _describe(manipulator, q)
     if args.json:
@@ -127,18 +127,18 @@ def _run_fk(args: argparse.Namespace) -> int:
 
 
 def _run_ik(args: argparse.Namespace) -> int:
-    from pipescan.manipulator import BRANCHES, DEFAULT_HOME
+    from pipescan.manipulator import BRANCHES
 
-    manipulator = _manipulator(args.config)
+    manipulator, home = _manipulator(args.config)
     x = np.array([_finite(n, getattr(args, n)) for n in ("X", "Y", "Z", "PHI")])
     if args.branch is not None and args.all:
         raise InputError("--branch and --all: give one of them, not both")
     if args.all:
         branches = list(BRANCHES)
-        qs = manipulator.inverse_all(x, near=DEFAULT_HOME)
+        qs = manipulator.inverse_all(x, near=home)
     else:
         branch = tuple(args.branch) if args.branch is not None else (1, 1)
-        qs = manipulator.inverse(x, branch=branch, near=DEFAULT_HOME)[None, :]
+        qs = manipulator.inverse(x, branch=branch, near=home)[None, :]
         branches = [branch]
     solutions = [
         {"branch": list(b), **_describe(manipulator, q)} for b, q in zip(branches, qs, strict=True)
@@ -149,7 +149,8 @@ def _run_ik(args: argparse.Namespace) -> int:
         return 0
     print("pose x:")
     _print_pose({"x": dict(zip(("X", "Y", "Z", "phi"), x, strict=True))})
-    print("revolute angles: the 2 pi-equivalents nearest home (0, pi, -, 0)")
+    near = ", ".join("-" if j == 2 else f"{v:.6g}" for j, v in enumerate(home))
+    print(f"revolute angles: the 2 pi-equivalents nearest home ({near}) [rad]")
     for sol in solutions:
         sv, sd = sol["branch"]
         real = "  (the real manipulator)" if (sv, sd) == (1, 1) else ""
