@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -142,3 +143,38 @@ def test_builtin_default_plan_passes_every_check(tmp_path, capsys):
     assert report["scan"]["pattern"] == "meander" and report["scan"]["side"] == "run"
     assert report["max_tilt_deg"] <= report["checks"]["tilt_limit_deg"]
     assert "<built-in default>" in text
+
+
+@pytest.mark.parametrize(
+    ("gif", "match"),
+    [
+        (
+            "missing-dir/scan.gif",
+            r"--animate .*missing-dir/scan\.gif.*: directory .* does not exist",
+        ),
+        ("scan.mp4", r"--animate must name a \.gif file"),
+    ],
+)
+def test_bad_animation_path_is_refused_before_any_file(tmp_path, capsys, gif, match):
+    out = tmp_path / "out"
+    rc = main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(out),
+               "--animate", str(tmp_path / gif)])  # fmt: skip
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert rc == 2 and len(lines) == 1 and re.search(match, lines[0]), captured.err
+    assert not out.exists() and captured.out == ""
+
+
+def test_sample_time_longer_than_a_segment_is_bad_input(tmp_path, capsys):
+    cfg = tmp_path / "plan.toml"
+    cfg.write_text(SMALL.format(scan="", checks="") + "[motion]\nsample_time = 5.0\n")
+    out = tmp_path / "out"
+    rc = main(["plan", str(cfg), "--no-plots", "-o", str(out)])
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(lines) == 1
+    assert re.search(
+        r"^pipescan: error: motion\.sample_time = 5\.0: must be short enough that every "
+        r"segment gets a sample; \d+ of \d+ get none, the first segment 1 \(approach, ",
+        lines[0],
+    ), lines[0]
+    assert not out.exists()

@@ -12,8 +12,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from pipescan.checks import Report, check_trajectory
 from pipescan.config import PlanConfig
+from pipescan.errors import ConfigError
 from pipescan.manipulator import Manipulator
 from pipescan.scan import ScanPath, build_scan
 from pipescan.trajectory import Trajectory, build_trajectory
@@ -72,6 +75,26 @@ def spacing_summary(path: ScanPath, method: str) -> dict[str, Any]:
     }
 
 
+def _check_every_segment_sampled(trajectory: Trajectory) -> None:
+    """Refuse a sample time so long that a segment falls between two grid points.
+
+    Such a segment would be missing from the CSV and from every check, so the plan could pass
+    checks that were never made.
+    """
+    missing = np.setdiff1d(np.arange(trajectory.segments), trajectory.segment)
+    if missing.size:
+        k = int(missing[0])
+        err = ConfigError(
+            "",
+            f"motion.sample_time = {trajectory.sample_time!r}: must be short enough that every "
+            f"segment gets a sample; {missing.size} of {trajectory.segments} get none, the "
+            f"first segment {k} ({trajectory.kinds[k].value}, "
+            f"{float(trajectory.segment_duration[k]):.6g} s long)",
+        )
+        err.key = "motion.sample_time"
+        raise err
+
+
 def plan_scan(config: PlanConfig, *, progress: Callable[[int, int], None] | None = None) -> Plan:
     """Plan a scan: path, trajectory and checks.
 
@@ -89,7 +112,8 @@ def plan_scan(config: PlanConfig, *, progress: Callable[[int, int], None] | None
     Raises
     ------
     ConfigError
-        A geometrically impossible scan (naming the key, e.g. ``scan.sweep_length``).
+        A geometrically impossible scan (naming the key, e.g. ``scan.sweep_length``), or a
+        ``motion.sample_time`` longer than a segment (which then gets no sample).
     UnreachableError, SingularityError
         A path the manipulator cannot follow at all (no regular inverse).
     """
@@ -97,6 +121,7 @@ def plan_scan(config: PlanConfig, *, progress: Callable[[int, int], None] | None
     trajectory = build_trajectory(
         config.manipulator, path.segments, config.motion, progress=progress
     )
+    _check_every_segment_sampled(trajectory)
     report = check_trajectory(
         trajectory,
         config.manipulator,

@@ -84,6 +84,18 @@ def _progress_bar() -> tuple[Callable[[int, int], None], Callable[[], None]]:
     return update, close
 
 
+def _check_animation_path(path: Path) -> None:
+    """Refuse an ``--animate`` target that cannot be written, before any planning or file."""
+    from pipescan.errors import InputError
+
+    if path.suffix.lower() != ".gif":
+        raise InputError(f"--animate must name a .gif file, got {str(path)!r}")
+    if not path.parent.is_dir():
+        raise InputError(f"--animate {str(path)!r}: directory {str(path.parent)!r} does not exist")
+    if path.is_dir():
+        raise InputError(f"--animate {str(path)!r}: is a directory")
+
+
 def _plan(args: argparse.Namespace) -> int:
     from pipescan.config import load_config
     from pipescan.errors import InputError
@@ -91,6 +103,8 @@ def _plan(args: argparse.Namespace) -> int:
     from pipescan.planner import plan_scan
 
     config = load_config(args.config)
+    if args.animate:
+        _check_animation_path(Path(args.animate))
     update, close = _progress_bar()
     try:
         plan = plan_scan(config, progress=update)
