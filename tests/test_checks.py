@@ -188,3 +188,33 @@ def test_jsonable_converts_nan_numpy_and_enums():
 def test_checks_spec_rejects_bad_thresholds(kwargs, match):
     with pytest.raises(InputError, match=match):
         ChecksSpec(**kwargs)
+
+
+@pytest.mark.parametrize(
+    "check, key, order, defaults",
+    [
+        ("joint_acceleration", "acceleration", 2, [1.5, 3.0, 0.6, 4.0]),
+        ("joint_jerk", "jerk", 3, [8.0, 15.0, 3.0, 20.0]),
+    ],
+)
+def test_joint_acceleration_and_jerk_limits_flagged_at_worst_sample(check, key, order, defaults):
+    ref = _plan().trajectory
+    scan = np.isfinite(ref.u)
+
+    def rate(tr):  # |ddq| of theta1, or the jerk as the backward difference of ddq on the grid
+        if order == 2:
+            return np.abs(tr.ddq[:, 0])
+        return np.abs(np.concatenate([[0.0], np.diff(tr.ddq[:, 0])]) / tr.sample_time)
+
+    cap = 0.5 * float(np.max(rate(ref)[scan]))
+    plan = _plan(limits={key: [cap, *defaults[1:]]})
+    tr = plan.trajectory
+    w = rate(tr)
+    expect = _expected_worst(tr, w, w > cap * (1 + 1e-9))
+    found = _found(plan.report, check, "theta1")
+    assert expect and found.keys() == expect.keys()
+    for seg, t in expect.items():
+        assert found[seg] == pytest.approx(t, abs=1e-12)
+    for v in plan.report.violations:
+        if v.check == check:
+            assert v.limit == cap and v.value > cap and v.joint == "theta1"
