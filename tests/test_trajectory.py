@@ -425,3 +425,62 @@ def test_full_turn_from_any_start_keeps_theta1_inside_its_limits(start):
     assert theta1.max() - theta1.min() > 2 * np.pi - 0.1  # it really is a full turn
     assert limits.position_min[0] <= theta1.min() and theta1.max() <= limits.position_max[0]
     assert plan.report.ok, plan.report.violations
+
+
+def _inward_normal_field(weld):
+    """Independent inward normal of the scanned surface as an analytic (complex-safe) field."""
+    if weld.weld_type == "branch":  # run pipe V2: axis Rz(gamma) y0 through (0, 0, z0k)
+        axis = np.array([-np.sin(weld.gamma), np.cos(weld.gamma), 0.0])
+
+        def field(p):
+            q = p - np.array([0.0, 0.0, weld.z0k])
+            m = q - (q @ axis)[..., None] * axis
+            return -m / np.sqrt(np.sum(m * m, axis=-1))[..., None]
+
+        return field
+    # elbow torus: bend centre z_weld z0 + R_b e_b, bend plane spanned by e_b and z0
+    e_b = np.array([np.cos(weld.bend_azimuth), np.sin(weld.bend_azimuth), 0.0])
+    e3 = np.array([e_b[1], -e_b[0], 0.0])
+    centre = weld.z_weld * np.array([0.0, 0.0, 1.0]) + weld.bend_radius * e_b
+
+    def field(p):
+        q = p - centre
+        w = q - (q @ e3)[..., None] * e3
+        m = q - weld.bend_radius * w / np.sqrt(np.sum(w * w, axis=-1))[..., None]
+        return -m / np.sqrt(np.sum(m * m, axis=-1))[..., None]
+
+    return field
+
+
+@pytest.mark.parametrize("weld, side", [("branch", "run"), ("elbow", "elbow")])
+def test_orientation_rates_match_cauchy_integral_reference(weld, side):
+    """dphi/dt and d2phi/dt2 of scan samples against the orientation rule differentiated
+    independently: phi along the local quadratic c(tau) = p + tau pdot + tau^2 pddot / 2 is
+    analytic in tau, so Cauchy's integral formula on a circle in the complex tau plane (the
+    trapezoidal rule, spectrally accurate) gives both derivatives to about 1e-13."""
+    plan = planned(weld, side, "meander")
+    tr = plan.trajectory
+    zk = plan.manipulator.design.zk
+    field = _inward_normal_field(plan.weld)
+    on = np.isin(
+        tr.kind, [KIND_CODES.index(SegmentKind.SWEEP), KIND_CODES.index(SegmentKind.INDEX)]
+    )
+    p, v, a = tr.x[on, :3], tr.dx[on, :3], tr.ddx[on, :3]
+
+    def phi_along(tau):  # tau: complex, broadcast per sample
+        c = p + tau[:, None] * v + 0.5 * tau[:, None] ** 2 * a
+        n = field(c)
+        x, y = c[:, 0], c[:, 1]
+        big_v = np.sqrt(x * x + y * y - zk * zk)  # arm plane direction (x V + y zk, y V - x zk)
+        n_r = (n[:, 0] * (x * big_v + y * zk) + n[:, 1] * (y * big_v - x * zk)) / (x * x + y * y)
+        return np.arctan(-n[:, 2] / n_r)  # atan2(-n_z, n_r) up to a constant, analytic
+
+    radius, m = 0.1, 24  # [s]; phi(c(tau)) is analytic far beyond this radius
+    omega = np.exp(2j * np.pi * np.arange(m) / m)
+    vals = np.stack([phi_along(np.full(len(p), radius * w)) for w in omega])  # (m, n)
+    d1 = np.real(np.einsum("j,jn->n", omega**-1, vals)) / (m * radius)
+    d2 = 2.0 * np.real(np.einsum("j,jn->n", omega**-2, vals)) / (m * radius**2)
+    # WELDS.md asks for 1e-8 relative; the analytic chain rule is at rounding level
+    np.testing.assert_allclose(tr.dx[on, 3], d1, rtol=0, atol=1e-10 * np.abs(d1).max())
+    np.testing.assert_allclose(tr.ddx[on, 3], d2, rtol=0, atol=1e-10 * np.abs(d2).max())
+    assert np.abs(d2).max() > 1e-3  # phi does turn along these scans

@@ -31,7 +31,12 @@ class SegmentKind(enum.Enum):
 
 @runtime_checkable
 class Surface(Protocol):
-    """A part surface the probe rides on."""
+    """A part surface the probe rides on.
+
+    A surface may also offer ``inward_normal_derivatives(points, d1, d2) -> (n, dn, ddn)``, the
+    normal along a curve and its first two derivatives in the curve parameter; the trajectory
+    then differentiates the orientation rule analytically (else by finite differences).
+    """
 
     def inward_normal(self, points: ArrayLike) -> NDArray[np.float64]:
         """Unit inward normal (into the material) at surface points, shape (..., 3)."""

@@ -321,6 +321,48 @@ def _stencil_phi(
     return centre, phi_u, phi_uu
 
 
+def _phi_rates(
+    manipulator: Manipulator,
+    pos: FloatArray,
+    d1: FloatArray,
+    d2: FloatArray,
+    n: FloatArray,
+    n1: FloatArray,
+    n2: FloatArray,
+) -> tuple[FloatArray, FloatArray]:
+    """``dphi/du`` and ``d2phi/du2`` of the orientation rule, analytic (chain rule).
+
+    ``phi = atan2(B, A)`` with ``A = n . e_r(theta1)``, ``B = -n_z``; the arm azimuth is
+    ``theta1 = atan2(Y, X) - atan2(zk, V)``, ``V = sqrt(X^2 + Y^2 - zk^2)``. ``pos, d1, d2`` are
+    the curve's point and derivatives, ``n, n1, n2`` the inward normal and its derivatives along
+    the curve, all shape ``(n, 3)``.
+    """
+    zk = manipulator.design.zk
+    x, y, x1, y1, x2, y2 = pos[:, 0], pos[:, 1], d1[:, 0], d1[:, 1], d2[:, 0], d2[:, 1]
+    rho2 = x * x + y * y
+    cross, dot = x * y1 - y * x1, x * x1 + y * y1
+    psi1 = cross / rho2
+    psi2 = ((x * y2 - y * x2) * rho2 - 2.0 * cross * dot) / (rho2 * rho2)
+    v = np.sqrt(rho2 - zk * zk)
+    v1 = dot / v
+    v2 = (x1 * x1 + y1 * y1 + x * x2 + y * y2 - v1 * v1) / v
+    th1 = psi1 + zk * v1 / rho2
+    th2 = psi2 + zk * (v2 * rho2 - 2.0 * v1 * dot) / (rho2 * rho2)
+    theta1 = manipulator.arm_azimuth(pos)
+    c1, s1 = np.cos(theta1), np.sin(theta1)
+    a = n[:, 0] * c1 + n[:, 1] * s1
+    n_t = -n[:, 0] * s1 + n[:, 1] * c1
+    n1_t = -n1[:, 0] * s1 + n1[:, 1] * c1
+    a1 = n1[:, 0] * c1 + n1[:, 1] * s1 + th1 * n_t
+    a2 = n2[:, 0] * c1 + n2[:, 1] * s1 + 2.0 * th1 * n1_t + th2 * n_t - th1 * th1 * a
+    b, b1, b2 = -n[:, 2], -n1[:, 2], -n2[:, 2]
+    den = a * a + b * b
+    num = a * b1 - b * a1
+    phi1 = num / den
+    phi2 = ((a * b2 - b * a2) * den - 2.0 * num * (a * a1 + b * b1)) / (den * den)
+    return phi1, phi2
+
+
 def _sample_cartesian(
     manipulator: Manipulator,
     piece: _CartesianPiece,
@@ -355,7 +397,13 @@ def _sample_cartesian(
         dx[:, 3] = 0.0
         ddx[:, 3] = 0.0
     else:
-        phi, phi_u, phi_uu = _stencil_phi(manipulator, piece, u)
+        normal_rates = getattr(piece.surface, "inward_normal_derivatives", None)
+        if normal_rates is not None:
+            normals, n1, n2 = normal_rates(pos, d1, d2)
+            phi = orientation_from_normal(manipulator, pos, normals)
+            phi_u, phi_uu = _phi_rates(manipulator, pos, d1, d2, normals, n1, n2)
+        else:
+            phi, phi_u, phi_uu = _stencil_phi(manipulator, piece, u)
         phi = np.unwrap(phi)
         phi += _TWO_PI * np.round((phi_prev - phi[0]) / _TWO_PI)
         x[:, 3] = phi

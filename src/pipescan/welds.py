@@ -150,6 +150,28 @@ def _angle_interval_min_cos(a0: float, a1: float) -> float:
     return min(math.cos(a0), math.cos(a1))
 
 
+def _unit_derivatives(
+    m: NDArray[np.float64], m1: NDArray[np.float64], m2: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """``f = m / |m|`` and its first two derivatives along a curve, from those of ``m``.
+
+    With ``r = |m|``: ``r' = f.m'``, ``r'' = (m'.m' + m.m'' - r'^2) / r``,
+    ``f' = (m' - f r') / r``, ``f'' = (m'' - 2 f' r' - f r'') / r``. Shapes ``(..., 3)``.
+    """
+    with np.errstate(invalid="ignore", divide="ignore"):
+        r = np.sqrt(np.einsum("...i,...i->...", m, m))[..., None]
+        f = m / r
+        r1 = np.einsum("...i,...i->...", f, m1)[..., None]
+        r2 = (
+            np.einsum("...i,...i->...", m1, m1)[..., None]
+            + np.einsum("...i,...i->...", m, m2)[..., None]
+            - r1 * r1
+        ) / r
+        f1 = (m1 - f * r1) / r
+        f2 = (m2 - 2.0 * f1 * r1 - f * r2) / r
+    return f, f1, f2
+
+
 # --------------------------------------------------------------------------------------------
 # Surfaces
 # --------------------------------------------------------------------------------------------
@@ -210,6 +232,29 @@ class CylinderSurface:
         with np.errstate(invalid="ignore", divide="ignore"):
             return -perp / np.linalg.norm(perp, axis=-1, keepdims=True)
 
+    def inward_normal_derivatives(
+        self, points: ArrayLike, d1: ArrayLike, d2: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Inward normal ``n`` along a curve and its derivatives ``n'``, ``n''``.
+
+        Parameters
+        ----------
+        points, d1, d2 : array_like, shape (..., 3)
+            Curve points ``Phi(u)`` [m] and their derivatives ``Phi'(u)``, ``Phi''(u)``.
+
+        Returns
+        -------
+        n, dn, ddn : ndarray, shape (..., 3)
+            ``n(Phi(u))`` and its first and second derivatives in ``u`` (analytic).
+        """
+        a = self.axis
+        m1 = np.asarray(d1, dtype=float)
+        m2 = np.asarray(d2, dtype=float)
+        m1 = m1 - (m1 @ a)[..., None] * a
+        m2 = m2 - (m2 @ a)[..., None] * a
+        f, f1, f2 = _unit_derivatives(self._perp(points), m1, m2)
+        return -f, -f1, -f2
+
 
 @dataclass(frozen=True)
 class TorusSurface:
@@ -244,6 +289,35 @@ class TorusSurface:
                 + x3[..., None] * t.e3
             )
             return -g / np.linalg.norm(g, axis=-1, keepdims=True)
+
+    def inward_normal_derivatives(
+        self, points: ArrayLike, d1: ArrayLike, d2: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Inward normal ``n`` along a curve and its derivatives ``n'``, ``n''``.
+
+        The outward normal is the direction of ``q - R_b w_hat`` (``q`` the point relative to
+        the bend centre, ``w_hat`` the unit projection of ``q`` onto the bend plane).
+
+        Parameters
+        ----------
+        points, d1, d2 : array_like, shape (..., 3)
+            Curve points ``Phi(u)`` [m] and their derivatives ``Phi'(u)``, ``Phi''(u)``.
+
+        Returns
+        -------
+        n, dn, ddn : ndarray, shape (..., 3)
+            ``n(Phi(u))`` and its first and second derivatives in ``u`` (analytic).
+        """
+        t = self.torus
+        e3 = t.e3
+        q = np.asarray(points, dtype=float) - t.centre
+        q1 = np.asarray(d1, dtype=float)
+        q2 = np.asarray(d2, dtype=float)
+        w, w1, w2 = (x - (x @ e3)[..., None] * e3 for x in (q, q1, q2))
+        h, h1, h2 = _unit_derivatives(w, w1, w2)
+        rb = t.bend_radius
+        f, f1, f2 = _unit_derivatives(q - rb * h, q1 - rb * h1, q2 - rb * h2)
+        return -f, -f1, -f2
 
 
 # --------------------------------------------------------------------------------------------
