@@ -75,6 +75,8 @@ CATALOGUE = [
     ("start off the seam", _toml(weld="longitudinal", scan_keys="start_angle = -0.9", span=0.05),
      r"scan\.start_angle"),
     ("span beyond a turn", _toml(span=7.0), r"scan\.span: must be <= one turn"),
+    ("empty side", _toml(scan_keys='side = ""'),
+     r"scan\.side: '' is not a side of a circumferential weld"),
     ("side of another weld", _toml(scan_keys='side = "run"'),
      r"scan\.side: 'run' is not a side of a circumferential weld"),
     ("unknown pattern", _toml(scan_keys='pattern = "zigzag"'),

@@ -322,7 +322,9 @@ def config_from_dict(data: Mapping[str, Any], *, source: str = "<config>") -> Pl
     weld = _build("weld", lambda: WELD_TYPES[wtype](**weld_kwargs))
 
     sd = scan_t.model_dump()
-    side = _build("scan", lambda: weld.check_side(sd["side"] if sd["side"] else weld.sides[0]))
+    side = _build(
+        "scan", lambda: weld.check_side(sd["side"] if sd["side"] is not None else weld.sides[0])
+    )
     spec = _build(
         "scan",
         lambda: ScanSpec(
