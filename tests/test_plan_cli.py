@@ -135,8 +135,9 @@ def test_output_path_that_is_a_file_is_bad_input(tmp_path, capsys):
 def test_builtin_default_plan_passes_every_check(tmp_path, capsys):
     out = tmp_path / "out"
     rc = main(["plan", "--no-plots", "-o", str(out)])
-    text = capsys.readouterr().out
+    text, err = capsys.readouterr()
     assert rc == 0, text
+    assert err == ""  # no progress bar when stderr is not a terminal
     report = json.loads((out / "report.json").read_text())
     assert report["ok"] is True and report["violations"] == []
     assert report["weld"] == {"type": "branch", "r1": 0.3, "r2": 0.35, "z0k": -0.8, "gamma": 0.0}

@@ -63,7 +63,11 @@ def _example(args: argparse.Namespace) -> int:
 
 
 def _progress_bar() -> tuple[Callable[[int, int], None], Callable[[], None]]:
-    """A tqdm bar on stderr that shows only if planning takes more than 1.5 s."""
+    """A tqdm bar on stderr that shows only if planning takes more than 1.5 s, on a terminal.
+
+    When stderr is not a terminal (a log, a pipe, a test) the bar is off, so that stderr holds
+    nothing but the error line of bad input.
+    """
     from tqdm import tqdm
 
     state: dict[str, Any] = {}
@@ -73,7 +77,7 @@ def _progress_bar() -> tuple[Callable[[int, int], None], Callable[[], None]]:
         if bar is None:
             bar = state["bar"] = tqdm(
                 total=total, desc="planning", unit="segment", delay=1.5, file=sys.stderr,
-                leave=False,
+                leave=False, disable=None,
             )  # fmt: skip
         bar.update(done - bar.n)
 
