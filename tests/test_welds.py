@@ -607,3 +607,40 @@ def test_curves_batch_equals_loop(make, shape):
         assert got.shape == shape + (3,)
         loop = np.array([f(x) for x in np.ravel(u)]).reshape(shape + (3,))
         assert np.allclose(got, loop, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize("case", CASES, ids=case_id)
+def test_normal_derivatives_along_curves_match_finite_differences(case):
+    """n', n'' along a sweep and an offset curve against Richardson differences of n(Phi(u))."""
+    weld, side = case
+    surface = weld.surface(side)
+    start = weld.default_start
+    span = 0.05 if not weld.closed else 0.3
+    curves = [
+        weld.sweep_curve(side, start + 0.5 * span, 0.01, 0.04),
+        weld.offset_curve(side, 0.02, start, start + span),
+    ]
+    for curve in curves:
+        a, b = curve.interval
+        u = np.linspace(a + 0.1 * (b - a), b - 0.1 * (b - a), 7)
+        h = 1e-3 * (b - a)
+
+        def normal(x, curve=curve):
+            return surface.inward_normal(curve.point(x))
+
+        def normal_rate(x, curve=curve):
+            return surface.inward_normal_derivatives(curve.point(x), curve.d1(x), curve.d2(x))[1]
+
+        def rich(f, x, h=h):
+            d_h = (f(x + h) - f(x - h)) / (2 * h)
+            d_2h = (f(x + 2 * h) - f(x - 2 * h)) / (4 * h)
+            return (4 * d_h - d_2h) / 3
+
+        n, dn, ddn = surface.inward_normal_derivatives(curve.point(u), curve.d1(u), curve.d2(u))
+        np.testing.assert_allclose(n, normal(u), rtol=0, atol=1e-15)
+        fd1 = rich(normal, u)
+        fd2 = rich(normal_rate, u)
+        scale1 = max(np.abs(fd1).max(), 1e-3)
+        np.testing.assert_allclose(dn, fd1, rtol=0, atol=1e-8 * scale1)
+        # and n'' against differences of n' (checked just above)
+        np.testing.assert_allclose(ddn, fd2, rtol=0, atol=1e-7 * max(np.abs(fd2).max(), 1e-3))
