@@ -217,3 +217,9 @@ def test_example_config_rejects_unknown_names(capsys):
         example_config("branch", "spiral")
     with pytest.raises(SystemExit):
         main(["example-config", "tee"])
+
+
+def test_config_file_with_a_byte_order_mark_loads(tmp_path):
+    cfg = tmp_path / "bom.toml"
+    cfg.write_bytes(b"\xef\xbb\xbf" + b'[weld]\ntype = "elbow"\n')
+    assert load_config(cfg).weld.weld_type == "elbow"

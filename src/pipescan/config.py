@@ -424,7 +424,7 @@ def load_config(path: str | Path | None = None) -> PlanConfig:
         return config_from_text(_data_text("default.toml"), source="<built-in default>")
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_text(encoding="utf-8-sig")  # a leading BOM (Windows editors) is no error
     except OSError as exc:
         raise _config_error("", f"{p}: cannot read the config: {exc.strerror or exc}") from None
     except UnicodeDecodeError:
