@@ -179,3 +179,18 @@ def test_sample_time_longer_than_a_segment_is_bad_input(tmp_path, capsys):
         lines[0],
     ), lines[0]
     assert not out.exists()
+
+
+def test_write_failure_leaves_no_files_and_no_new_directory(tmp_path, capsys, monkeypatch):
+    from pipescan import export
+
+    def disk_full(report, path):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(export, "write_report_json", disk_full)  # after the CSV is written
+    out = tmp_path / "new" / "out"
+    rc = main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(out)])
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(lines) == 1
+    assert "cannot write the plan there: No space left on device" in lines[0]
+    assert not (tmp_path / "new").exists()

@@ -11,6 +11,7 @@ passes every check, 1 if it violates one (files still written), 2 on bad input.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from collections import Counter
 from collections.abc import Callable
@@ -116,13 +117,14 @@ def _plan(args: argparse.Namespace) -> int:
         close()
 
     out = Path(args.out)
+    created = [d for d in (out, *out.parents) if not d.exists()]  # deepest first
+    written: list[Path] = []
     try:
         out.mkdir(parents=True, exist_ok=True)
-        written = [
-            write_trajectory_csv(plan.trajectory, out / "trajectory.csv"),
-            write_report_json(plan.report, out / "report.json"),
-        ]
+        written.append(write_trajectory_csv(plan.trajectory, out / "trajectory.csv"))
+        written.append(write_report_json(plan.report, out / "report.json"))
     except OSError as exc:
+        _remove(written, created)  # bad input leaves no files, not half a plan
         raise InputError(f"-o {out}: cannot write the plan there: {exc.strerror or exc}") from None
     if not args.no_plots:
         from pipescan.plotting.plan import write_plan_figures
@@ -134,6 +136,16 @@ def _plan(args: argparse.Namespace) -> int:
         written.append(write_animation(plan, Path(args.animate)))
     print(_summary(plan, written))
     return 0 if plan.report.ok else 1
+
+
+def _remove(files: list[Path], dirs: list[Path]) -> None:
+    """Remove the files this run wrote and the directories it created (deepest first)."""
+    for path in files:
+        with contextlib.suppress(OSError):
+            path.unlink()
+    for d in dirs:
+        with contextlib.suppress(OSError):
+            d.rmdir()  # only if empty: never anything this run did not write
 
 
 def _summary(plan: Any, written: list[Path]) -> str:
