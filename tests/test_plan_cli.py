@@ -123,13 +123,22 @@ def test_csv_rows_parse_and_kinds_are_words(tmp_path, capsys):
     assert np.all(np.diff(t) > 0)
 
 
-def test_output_path_that_is_a_file_is_bad_input(tmp_path, capsys):
+@pytest.mark.parametrize("below", ["", "sub/dir"])
+def test_output_path_that_is_a_file_is_bad_input(tmp_path, capsys, monkeypatch, below):
+    from pipescan import planner
+
+    def no_planning(*args, **kwargs):
+        raise AssertionError("planned although the output directory cannot be made")
+
+    monkeypatch.setattr(planner, "plan_scan", no_planning)
     blocker = tmp_path / "out"
     blocker.write_text("not a directory")
-    rc = main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(blocker)])
+    target = blocker / below if below else blocker
+    rc = main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(target)])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1
-    assert "cannot write the plan there" in err[0] and str(blocker) in err[0]
+    assert f"cannot write the plan there: {str(blocker)!r} is not a directory" in err[0]
+    assert blocker.read_text() == "not a directory"
 
 
 def test_builtin_default_plan_passes_every_check(tmp_path, capsys):

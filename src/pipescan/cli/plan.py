@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import os
 import sys
 from collections import Counter
 from collections.abc import Callable
@@ -89,6 +90,23 @@ def _progress_bar() -> tuple[Callable[[int, int], None], Callable[[], None]]:
     return update, close
 
 
+def _check_output_dir(out: Path) -> None:
+    """Refuse an output directory that cannot be made or written, before any planning.
+
+    A write that fails later all the same (a full disk) is still caught where it happens.
+    """
+    from pipescan.errors import InputError
+
+    existing = next(d for d in (out, *out.parents) if d.exists())
+    if not existing.is_dir():
+        reason = f"{str(existing)!r} is not a directory"
+    elif not os.access(existing, os.W_OK | os.X_OK):
+        reason = f"{str(existing)!r} is not writable"
+    else:
+        return
+    raise InputError(f"-o {out}: cannot write the plan there: {reason}")
+
+
 def _check_animation_path(path: Path) -> None:
     """Refuse an ``--animate`` target that cannot be written, before any planning or file."""
     from pipescan.errors import InputError
@@ -108,6 +126,8 @@ def _plan(args: argparse.Namespace) -> int:
     from pipescan.planner import plan_scan
 
     config = load_config(args.config)
+    out = Path(args.out)
+    _check_output_dir(out)
     if args.animate:
         _check_animation_path(Path(args.animate))
     update, close = _progress_bar()
@@ -116,7 +136,6 @@ def _plan(args: argparse.Namespace) -> int:
     finally:
         close()
 
-    out = Path(args.out)
     created = [d for d in (out, *out.parents) if not d.exists()]  # deepest first
     written: list[Path] = []
     try:
