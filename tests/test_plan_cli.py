@@ -203,3 +203,22 @@ def test_write_failure_leaves_no_files_and_no_new_directory(tmp_path, capsys, mo
     assert rc == 2 and len(lines) == 1
     assert "cannot write the plan there: No space left on device" in lines[0]
     assert not (tmp_path / "new").exists()
+
+
+def test_failed_animation_write_leaves_no_files(tmp_path, capsys, monkeypatch):
+    pytest.importorskip("matplotlib")
+    from pipescan.plotting import animation
+
+    def disk_full(plan, path, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(animation, "write_animation", disk_full)
+    out = tmp_path / "out"
+    gif = tmp_path / "scan.gif"
+    rc = main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(out), "--animate", str(gif)])
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(lines) == 1
+    assert lines[0] == (
+        f"pipescan: error: --animate {gif}: cannot write the plan there: No space left on device"
+    )
+    assert not out.exists() and not gif.exists()

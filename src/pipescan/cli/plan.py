@@ -138,21 +138,23 @@ def _plan(args: argparse.Namespace) -> int:
 
     created = [d for d in (out, *out.parents) if not d.exists()]  # deepest first
     written: list[Path] = []
+    where = f"-o {out}"
     try:
         out.mkdir(parents=True, exist_ok=True)
         written.append(write_trajectory_csv(plan.trajectory, out / "trajectory.csv"))
         written.append(write_report_json(plan.report, out / "report.json"))
+        if not args.no_plots:
+            from pipescan.plotting.plan import write_plan_figures
+
+            written.extend(write_plan_figures(plan, out))
+        if args.animate:
+            from pipescan.plotting.animation import write_animation
+
+            where = f"--animate {args.animate}"
+            written.append(write_animation(plan, Path(args.animate)))
     except OSError as exc:
         _remove(written, created)  # bad input leaves no files, not half a plan
-        raise InputError(f"-o {out}: cannot write the plan there: {exc.strerror or exc}") from None
-    if not args.no_plots:
-        from pipescan.plotting.plan import write_plan_figures
-
-        written.extend(write_plan_figures(plan, out))
-    if args.animate:
-        from pipescan.plotting.animation import write_animation
-
-        written.append(write_animation(plan, Path(args.animate)))
+        raise InputError(f"{where}: cannot write the plan there: {exc.strerror or exc}") from None
     print(_summary(plan, written))
     return 0 if plan.report.ok else 1
 
