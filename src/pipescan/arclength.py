@@ -265,7 +265,7 @@ class _ArcTable:
 
 
 _TABLES: OrderedDict[int, tuple[weakref.ref, _ArcTable]] = OrderedDict()
-_TABLES_MAX = 64
+_TABLES_MAX = 1024  # a few kB each; a scan has a few hundred curves
 
 
 def _build_table(curve: Curve, a: float, b: float) -> _ArcTable:
@@ -489,8 +489,15 @@ def _adaptive_fallback(curve: Curve, a: float, b: float) -> float:
 
 
 def curve_length(curve: Curve, *, rtol: float = 1e-10) -> float:
-    """Arc length over the whole ``curve.interval`` [m]."""
+    """Arc length over the whole ``curve.interval`` [m].
+
+    For ``rtol >= 1e-13`` this is the total of the curve's cached cumulative table (about
+    1e-14 relative), which the exact inversion of the same curve then reuses.
+    """
     a, b = curve.interval
+    rtol = _check_positive("rtol", rtol)
+    if rtol >= 1e-13 and rtol <= 1e-3:
+        return _table_for(curve).length
     return float(arc_length(curve, a, b, rtol=rtol))
 
 

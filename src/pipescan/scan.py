@@ -37,7 +37,7 @@ from pipescan.arclength import (
     ArcLengthMethod,
     Spacing,
     SpacingMode,
-    arc_length,
+    curve_length,
     spacing_parameters,
 )
 from pipescan.curves import CircleArc, Curve, Line, Reversed, TorusCircle
@@ -265,7 +265,7 @@ def segment_length(curve: Curve) -> float:
         return float(curve.radius * (b - a))
     if isinstance(curve, TorusCircle):
         return float(curve.radius * (b - a))
-    return float(arc_length(curve, a, b, rtol=1e-13))
+    return curve_length(curve, rtol=1e-13)
 
 
 # --------------------------------------------------------------------------------------------
