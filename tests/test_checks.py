@@ -183,6 +183,9 @@ def test_jsonable_converts_nan_numpy_and_enums():
         (dict(min_rho=-1.0), r"checks\.min_rho = -1\.0: must be > 0"),
         (dict(tilt_limit_deg=95.0), r"checks\.tilt_limit_deg = 95\.0: must be < 90"),
         (dict(max_spacing_error=math.nan), r"checks\.max_spacing_error"),
+        (dict(min_d3="wide"), r"checks\.min_d3 = 'wide': must be a number"),
+        (dict(min_rho=None), r"checks\.min_rho = None: must be a number"),
+        (dict(tilt_limit_deg=True), r"checks\.tilt_limit_deg = True: must be a number"),
     ],
 )
 def test_checks_spec_rejects_bad_thresholds(kwargs, match):

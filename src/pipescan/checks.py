@@ -77,7 +77,10 @@ class ChecksSpec:
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            v = float(getattr(self, f.name))
+            raw = getattr(self, f.name)
+            if isinstance(raw, bool) or not isinstance(raw, (int, float, np.floating)):
+                raise InputError(f"checks.{f.name} = {raw!r}: must be a number")
+            v = float(raw)
             if not (math.isfinite(v) and v > 0.0):
                 raise InputError(f"checks.{f.name} = {getattr(self, f.name)!r}: must be > 0")
             object.__setattr__(self, f.name, v)
