@@ -484,3 +484,28 @@ def test_orientation_rates_match_cauchy_integral_reference(weld, side):
     np.testing.assert_allclose(tr.dx[on, 3], d1, rtol=0, atol=1e-10 * np.abs(d1).max())
     np.testing.assert_allclose(tr.ddx[on, 3], d2, rtol=0, atol=1e-10 * np.abs(d2).max())
     assert np.abs(d2).max() > 1e-3  # phi does turn along these scans
+
+
+@pytest.mark.parametrize("weld, side", [("branch", "run"), ("elbow", "elbow")])
+def test_sweep_offset_v_is_the_distance_from_the_weld_along_the_sweep(weld, side):
+    """v of sweep samples against independent geometry: the run pipe's section length from
+    r = r1 by scipy quadrature, or the torus circle's radius times the bend angle."""
+    plan = planned(weld, side, "meander")
+    tr, w = plan.trajectory, plan.weld
+    sweep = np.flatnonzero(tr.kind == KIND_CODES.index(SegmentKind.SWEEP))[::7]
+    p = tr.x[sweep, :3]
+    if weld == "branch":
+        c2 = np.cos(np.arctan2(p[:, 1], p[:, 0]) - w.gamma) ** 2
+        ref = [
+            quad(
+                lambda r, k=k: np.sqrt(1.0 + (r * k / np.sqrt(w.r2**2 - r * r * k)) ** 2),
+                w.r1, float(np.hypot(*pi[:2])), epsabs=1e-15, epsrel=1e-13,
+            )[0]
+            for pi, k in zip(p, c2, strict=True)
+        ]  # fmt: skip
+    else:
+        e_b = np.array([np.cos(w.bend_azimuth), np.sin(w.bend_azimuth), 0.0])
+        q = p - (w.z_weld * np.array([0.0, 0.0, 1.0]) + w.bend_radius * e_b)
+        x1, x2 = q @ -e_b, -q[:, 2]
+        ref = np.hypot(x1, x2) * np.arctan2(x2, x1)
+    np.testing.assert_allclose(tr.v[sweep], ref, rtol=0, atol=1e-9)
