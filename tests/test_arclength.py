@@ -503,3 +503,17 @@ def test_paper_case_spacing_errors_by_method() -> None:
 def test_bad_input_raises(call, match: str) -> None:  # type: ignore[no-untyped-def]
     with pytest.raises(InputError, match=match):
         call()
+
+
+@pytest.mark.parametrize("mode", [SpacingMode.FIXED, SpacingMode.EVEN])
+def test_spacing_longer_than_a_closed_curve_leaves_one_foot(mode):
+    """d far beyond the perimeter: one foot (one sweep), the whole perimeter as the closing gap."""
+    curve = CylinderIntersection(0.3, 0.35, -0.8, 0.0)
+    perimeter = quad(lambda u: np.linalg.norm(curve.d1(u)), 0.0, 2 * np.pi, epsabs=0, epsrel=1e-13)[
+        0
+    ]
+    for d in (10.0, 1e12):
+        sp = spacing_parameters(curve, d, u_start=0.5, mode=mode)
+        assert np.asarray(sp.params).shape == (1,)
+        assert float(sp.params[0]) == 0.5
+        assert abs(float(sp.closing_gap) - perimeter) < 1e-9

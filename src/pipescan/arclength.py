@@ -862,6 +862,7 @@ def spacing_parameters(
                 n_feet = (q_int if q_int is not None else math.floor(q)) + 1
             else:
                 n_feet = n_gaps + 1
+        n_feet = max(n_feet, 1)  # a spacing longer than the span leaves the first foot alone
         s_feet = np.minimum(np.arange(n_feet) * d_used, length)
         s0 = float(table.s_at(curve, np.asarray(u_in)))
         total = s0 + s_feet
