@@ -127,6 +127,10 @@ CATALOGUE = [
      r"limits\.position_min\[d3\] = 0\.5.*must be < position_max"),
     ("span of zero", _toml(span=0.0), r"scan\.span = 0\.0: must be > 0"),
     ("zero standoff", _toml(scan_keys="standoff = 0.0"), r"scan\.standoff = 0\.0: must be > 0"),
+    ("tiny sample time: too many samples", _toml(extra="[motion]\nsample_time = 1e-9"),
+     r"motion\.sample_time = 1e-09 s: .* samples \(more than 5000000\)"),
+    ("tiny path jerk: too many samples", _toml(extra="[motion]\njerk = 1e-12"),
+     r"motion\.sample_time = .*more than 5000000.*motion\.jerk"),
 ]  # fmt: skip
 
 

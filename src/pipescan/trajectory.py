@@ -44,12 +44,17 @@ from pipescan.segments import PathSegment, SegmentKind, Surface, WeldCoordinates
 
 __all__ = [
     "KIND_CODES",
+    "MAX_SAMPLES",
     "MotionSpec",
     "Trajectory",
     "build_trajectory",
     "orientation_from_normal",
     "tilt_angle",
 ]
+
+MAX_SAMPLES = 5_000_000
+"""Most samples a trajectory may have (about 1.2 GB of arrays and 2 GB of CSV): a plan that
+would need more is refused before it is sampled, naming ``motion.sample_time``."""
 
 FloatArray = NDArray[np.float64]
 
@@ -574,6 +579,13 @@ def build_trajectory(
     ts = motion.sample_time
     durations = [p.duration if isinstance(p, MotionProfile) else p.profile.duration for p in pieces]
     starts = np.concatenate([[0.0], np.cumsum(durations)])  # start of each piece + retract
+    expected = starts[-1] / ts  # samples before the retract move (bounded like the approach)
+    if not expected <= MAX_SAMPLES:
+        raise InputError(
+            f"motion.sample_time = {ts!r} s: the plan lasts {starts[-1]:.6g} s, which would take "
+            f"{expected:.3g} samples (more than {MAX_SAMPLES}); raise motion.sample_time or the "
+            "path limits motion.speed, motion.acceleration, motion.jerk"
+        )
 
     def grid_index(time: float) -> int:  # first grid index at or after ``time``
         return int(np.ceil(time / ts - 1e-9))
