@@ -15,7 +15,7 @@ import math
 import os
 import tempfile
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -36,6 +36,8 @@ from pipescan.plotting.plan import (
 from pipescan.urdf import link_points
 
 if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
     from pipescan.planner import Plan
 
 __all__ = ["frame_samples", "write_animation"]
@@ -232,15 +234,16 @@ def write_animation(
         # draw only the moving artists on top (blitting).
         for artist in moving:
             artist.set_animated(True)
-        fig.canvas.draw()
-        background = fig.canvas.copy_from_bbox(fig.bbox)
+        canvas = cast("FigureCanvasAgg", fig.canvas)  # new_figure attaches an Agg canvas
+        canvas.draw()
+        background = canvas.copy_from_bbox(fig.bbox)
         with writer.saving(fig, tmp, dpi):
             for k in range(len(frames)):
                 update(k)
-                fig.canvas.restore_region(background)
+                canvas.restore_region(background)
                 for artist in moving:
                     ax.draw_artist(artist)
-                writer.add_rgba(np.asarray(fig.canvas.buffer_rgba()))
+                writer.add_rgba(np.asarray(canvas.buffer_rgba()))
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual file mode
         os.replace(tmp, target)
     except BaseException:
