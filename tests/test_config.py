@@ -127,6 +127,8 @@ CATALOGUE = [
      r"limits\.position_min\[d3\] = 0\.5.*must be < position_max"),
     ("span of zero", _toml(span=0.0), r"scan\.span = 0\.0: must be > 0"),
     ("zero standoff", _toml(scan_keys="standoff = 0.0"), r"scan\.standoff = 0\.0: must be > 0"),
+    ("transducer offset out of the arm plane wider than the pipe",
+     _toml(extra="[design]\nzk = 0.5"), r"unreachable.*design\.zk"),
     ("tiny sample time: too many samples", _toml(extra="[motion]\nsample_time = 1e-9"),
      r"motion\.sample_time = 1e-09 s: .* samples \(more than 5000000\)"),
     ("tiny path jerk: too many samples", _toml(extra="[motion]\njerk = 1e-12"),

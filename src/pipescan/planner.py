@@ -16,7 +16,7 @@ import numpy as np
 
 from pipescan.checks import Report, check_trajectory
 from pipescan.config import PlanConfig
-from pipescan.errors import ConfigError
+from pipescan.errors import ConfigError, SingularityError, UnreachableError
 from pipescan.manipulator import Manipulator
 from pipescan.scan import ScanPath, build_scan
 from pipescan.trajectory import Trajectory, build_trajectory
@@ -118,9 +118,22 @@ def plan_scan(config: PlanConfig, *, progress: Callable[[int, int], None] | None
         A path the manipulator cannot follow at all (no regular inverse).
     """
     path = build_scan(config.weld, config.scan)
-    trajectory = build_trajectory(
-        config.manipulator, path.segments, config.motion, progress=progress
-    )
+    try:
+        trajectory = build_trajectory(
+            config.manipulator, path.segments, config.motion, progress=progress
+        )
+    except UnreachableError as exc:
+        zk = config.manipulator.design.zk
+        raise UnreachableError(
+            f"{exc}; the scan passes inside the type-1 cylinder X^2 + Y^2 = design.zk^2 "
+            f"(|design.zk| = {abs(zk):g} m), which the transducer cannot reach: a smaller "
+            "design.zk or a weld farther from the clamped pipe's axis"
+        ) from exc
+    except SingularityError as exc:
+        raise SingularityError(
+            f"{exc}; the scan (or its approach) meets a singular configuration: change the "
+            "[design] or the weld's position ([weld], scan.standoff, motion.home)"
+        ) from exc
     _check_every_segment_sampled(trajectory)
     report = check_trajectory(
         trajectory,
