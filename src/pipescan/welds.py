@@ -44,6 +44,8 @@ from pipescan.curves import (
     RunPipeSection,
     Torus,
     TorusCircle,
+    _params,
+    _stack,
 )
 from pipescan.errors import ConfigError, InputError
 
@@ -104,18 +106,6 @@ def _check_positive(key: str, value: object, unit: str = "m") -> float:
     if v <= 0.0:
         raise ConfigError(key, f"must be > 0 {unit}, got {v!r}")
     return v
-
-
-def _params(u: ArrayLike) -> NDArray[np.float64]:
-    arr = np.asarray(u, dtype=float)
-    if not np.all(np.isfinite(arr)):
-        raise InputError("curve parameters must be finite")
-    return arr
-
-
-def _stack(x: ArrayLike, y: ArrayLike, z: ArrayLike) -> NDArray[np.float64]:
-    x, y, z = np.broadcast_arrays(x, y, z)
-    return np.stack([x, y, z], axis=-1)
 
 
 def _check_range(w0: float, w1: float, owner: str) -> tuple[float, float]:
