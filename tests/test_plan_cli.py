@@ -222,3 +222,21 @@ def test_failed_animation_write_leaves_no_files(tmp_path, capsys, monkeypatch):
         f"pipescan: error: --animate {gif}: cannot write the plan there: No space left on device"
     )
     assert not out.exists() and not gif.exists()
+
+
+def test_animation_into_the_new_output_directory_is_accepted(tmp_path, capsys, monkeypatch):
+    """``-o OUT --animate OUT/scan.gif`` with OUT not there yet: OUT is created with the plan."""
+    from pipescan.plotting import animation
+
+    def fake_animation(plan, path, **kwargs):
+        path.write_bytes(b"GIF89a")
+        return path
+
+    monkeypatch.setattr(animation, "write_animation", fake_animation)
+    out = tmp_path / "new" / "out"
+    rc = main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(out),
+               "--animate", str(out / "scan.gif")])  # fmt: skip
+    captured = capsys.readouterr()
+    assert rc == 0, captured.err
+    assert (out / "scan.gif").read_bytes() == b"GIF89a"
+    assert (out / "trajectory.csv").exists()

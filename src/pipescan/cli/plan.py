@@ -107,13 +107,17 @@ def _check_output_dir(out: Path) -> None:
     raise InputError(f"-o {out}: cannot write the plan there: {reason}")
 
 
-def _check_animation_path(path: Path) -> None:
-    """Refuse an ``--animate`` target that cannot be written, before any planning or file."""
+def _check_animation_path(path: Path, out: Path) -> None:
+    """Refuse an ``--animate`` target that cannot be written, before any planning or file.
+
+    Its directory must exist, or be the output directory ``out`` (created with the plan).
+    """
     from pipescan.errors import InputError
 
     if path.suffix.lower() != ".gif":
         raise InputError(f"--animate must name a .gif file, got {str(path)!r}")
-    if not path.parent.is_dir():
+    in_out = path.parent.resolve() == out.resolve()
+    if not (path.parent.is_dir() or in_out):
         raise InputError(f"--animate {str(path)!r}: directory {str(path.parent)!r} does not exist")
     if path.is_dir():
         raise InputError(f"--animate {str(path)!r}: is a directory")
@@ -129,7 +133,7 @@ def _plan(args: argparse.Namespace) -> int:
     out = Path(args.out)
     _check_output_dir(out)
     if args.animate:
-        _check_animation_path(Path(args.animate))
+        _check_animation_path(Path(args.animate), out)
     update, close = _progress_bar()
     try:
         plan = plan_scan(config, progress=update)
