@@ -354,7 +354,7 @@ def _label_3d(ax: Axes3D) -> None:
     ax.set_xlabel("X [m]", labelpad=6)
     ax.set_ylabel("Y [m]", labelpad=6)
     ax.set_zlabel("Z [m]", labelpad=6)
-    ax.tick_params(labelsize=7, pad=1)
+    ax.tick_params(labelsize=7, pad=4)
     from matplotlib.ticker import MaxNLocator
 
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
