@@ -43,7 +43,7 @@ from pipescan.arclength import (
 from pipescan.curves import CircleArc, Curve, Line, Reversed, TorusCircle
 from pipescan.errors import ConfigError, InputError
 from pipescan.segments import PathSegment, SegmentKind
-from pipescan.welds import AxialLine, Side, Weld
+from pipescan.welds import AxialLine, Side, Weld, _check_finite
 
 __all__ = ["Pattern", "Side", "ScanSpec", "ScanPath", "build_scan", "segment_length"]
 
@@ -63,15 +63,6 @@ def _enum(key: str, cls: type[enum.Enum], value: object) -> enum.Enum:
     except ValueError:
         valid = ", ".join(repr(m.value) for m in cls)
         raise ConfigError(key, f"must be one of {valid}, got {value!r}") from None
-
-
-def _number(key: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise ConfigError(key, f"must be a number, got {value!r}")
-    v = float(value)
-    if not math.isfinite(v):
-        raise ConfigError(key, f"must be finite, got {value!r}")
-    return v
 
 
 @dataclass(frozen=True)
@@ -129,16 +120,16 @@ class ScanSpec:
             set_(self, "side", _enum("scan.side", Side, self.side))
         set_(self, "spacing_mode", _enum("scan.spacing_mode", SpacingMode, self.spacing_mode))
         set_(self, "method", _enum("scan.arc_length_method", ArcLengthMethod, self.method))
-        c = _number("scan.offset", self.offset)
+        c = _check_finite("scan.offset", self.offset)
         if c < 0.0:
             raise ConfigError("scan.offset", f"must be >= 0 m, got {c!r}")
-        length = _number("scan.sweep_length", self.sweep_length)
+        length = _check_finite("scan.sweep_length", self.sweep_length)
         if length <= 0.0:
             raise ConfigError("scan.sweep_length", f"must be > 0 m, got {length!r}")
-        d = _number("scan.spacing", self.spacing)
+        d = _check_finite("scan.spacing", self.spacing)
         if d <= 0.0:
             raise ConfigError("scan.spacing", f"must be > 0 m, got {d!r}")
-        n = _number("scan.resolution", self.resolution)
+        n = _check_finite("scan.resolution", self.resolution)
         if n <= 0.0:
             raise ConfigError("scan.resolution", f"must be > 0 m, got {n!r}")
         if self.method is ArcLengthMethod.TAYLOR and n > d:
@@ -151,9 +142,9 @@ class ScanSpec:
         set_(self, "spacing", d)
         set_(self, "resolution", n)
         if self.start_angle is not None:
-            set_(self, "start_angle", _number("scan.start_angle", self.start_angle))
+            set_(self, "start_angle", _check_finite("scan.start_angle", self.start_angle))
         if self.span is not None:
-            span = _number("scan.span", self.span)
+            span = _check_finite("scan.span", self.span)
             if span <= 0.0:
                 raise ConfigError("scan.span", f"must be > 0, got {span!r}")
             set_(self, "span", span)
