@@ -260,40 +260,21 @@ def _collect(
     dof = start.shape[0]
     rows: dict[str, list[list[float]]] = {k: [] for k in ("t0", "j", "p", "v", "a")}
     for k, prof in enumerate(traj.profiles[0]):
-        t0s: list[float] = []
-        js: list[float] = []
-        ps: list[float] = []
-        vs: list[float] = []
-        acs: list[float] = []
+        phases: list[tuple[float, float, float, float, float]] = []  # (t0, j, p, v, a)
         clock = 0.0
         brake = prof.brake
         if brake.duration > 0.0:  # cannot happen from rest, kept for completeness
             for i in range(2):
                 if brake.t[i] > 0.0:
-                    t0s.append(clock)
-                    js.append(brake.j[i])
-                    ps.append(brake.p[i])
-                    vs.append(brake.v[i])
-                    acs.append(brake.a[i])
+                    phases.append((clock, brake.j[i], brake.p[i], brake.v[i], brake.a[i]))
                     clock += brake.t[i]
         for i in range(7):
-            t0s.append(clock)
-            js.append(prof.j[i])
-            ps.append(prof.p[i])
-            vs.append(prof.v[i])
-            acs.append(prof.a[i])
+            phases.append((clock, prof.j[i], prof.p[i], prof.v[i], prof.a[i]))
             clock += prof.t[i]
         # a final phase at rest at the target (covers rounding at the very end)
-        t0s.append(clock)
-        js.append(0.0)
-        ps.append(float(target[k]))
-        vs.append(0.0)
-        acs.append(0.0)
-        rows["t0"].append(t0s)
-        rows["j"].append(js)
-        rows["p"].append(ps)
-        rows["v"].append(vs)
-        rows["a"].append(acs)
+        phases.append((clock, 0.0, float(target[k]), 0.0, 0.0))
+        for key, column in zip(rows, zip(*phases, strict=True), strict=True):
+            rows[key].append(list(column))
     width = max(len(r) for r in rows["t0"])
     for key, table in rows.items():  # pad to a rectangle (a brake adds phases to one joint)
         for r in table:
