@@ -33,6 +33,24 @@ def _umask() -> int:
 
 
 @contextlib.contextmanager
+def _atomic_temp(target: Path, suffix: str = ".tmp") -> Iterator[tuple[int, str]]:
+    """A temporary file beside ``target``: yields its open descriptor and its name.
+
+    On success the file gets the usual mode and is renamed to ``target``; on an exception it
+    is removed and ``target`` is untouched. The caller closes the descriptor.
+    """
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix, dir=target.parent)
+    try:
+        yield fd, tmp
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual file mode
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+@contextlib.contextmanager
 def atomic_writer(path: str | os.PathLike[str], mode: str = "w") -> Iterator[IO]:
     """Open a temporary file beside ``path``; on success rename it to ``path``.
 
@@ -48,9 +66,7 @@ def atomic_writer(path: str | os.PathLike[str], mode: str = "w") -> Iterator[IO]
     file object
         Write to it; on an exception the temporary file is removed and ``path`` is untouched.
     """
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
+    with _atomic_temp(Path(path)) as (fd, _):
         if "b" in mode:
             fh = os.fdopen(fd, mode)
         else:
@@ -59,12 +75,6 @@ def atomic_writer(path: str | os.PathLike[str], mode: str = "w") -> Iterator[IO]
             yield fh
             fh.flush()
             os.fsync(fh.fileno())
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual file mode
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
 
 
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:

@@ -10,10 +10,8 @@ renamed into place.
 
 from __future__ import annotations
 
-import contextlib
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, cast
 
@@ -21,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pipescan.errors import InputError
+from pipescan.export import _atomic_temp
 from pipescan.plotting.plan import (
     KIND_COLOURS,
     _set_equal_3d,
@@ -43,12 +42,6 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["frame_samples", "write_animation"]
 
 _MAX_FRAMES = 1200
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 def _check_positive(name: str, value: float) -> float:
@@ -226,10 +219,9 @@ def write_animation(
             f"t = {t[i] - t[0]:5.1f} s of {duration:.1f} s   ({kind.value}, {speed_note})"
         )
 
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp.gif", dir=target.parent)
-    os.close(fd)
     moving = (trail, arm, joints, tip, title)
-    try:
+    with _atomic_temp(target, suffix=".tmp.gif") as (fd, tmp):
+        os.close(fd)
         # The camera does not move: draw the still scene once, then per frame restore it and
         # draw only the moving artists on top (blitting).
         for artist in moving:
@@ -244,10 +236,4 @@ def write_animation(
                 for artist in moving:
                     ax.draw_artist(artist)
                 writer.add_rgba(np.asarray(canvas.buffer_rgba()))
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual file mode
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
     return target
