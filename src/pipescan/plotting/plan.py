@@ -527,6 +527,13 @@ def scene_figure(plan: Plan, *, poses: int = SCENE_POSES) -> Figure:
 # time plots
 
 
+def _finish_margin_axis(ax: Axes, ylabel: str) -> None:
+    """Y label, y from 0, and the legend outside the axes on the right."""
+    ax.set_ylabel(ylabel)
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.005, 1.0))
+
+
 def _shade_segments(ax: Axes, traj: Any) -> None:
     """Light bands behind the approach and retract moves."""
     t = np.asarray(traj.t)
@@ -677,9 +684,7 @@ def margins_figure(plan: Plan) -> Figure:
             ms=4,
             label=f"minimum {vals[i]:.4g} m at t = {t[i]:.1f} s",
         )
-        ax.set_ylabel(ylabel)
-        ax.set_ylim(bottom=0)
-        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.005, 1.0))
+        _finish_margin_axis(ax, ylabel)
     ax = axes[2]
     _shade_segments(ax, traj)
     ax.plot(t, dist1, color="#e377c2", lw=1.1, label="distance to type-1 cylinder $X^2+Y^2=z_k^2$")
@@ -690,9 +695,7 @@ def margins_figure(plan: Plan) -> Figure:
         lw=1.1,
         label=r"distance to type-2 circle of the current $\varphi$",
     )
-    ax.set_ylabel("task-space distance [m]")
-    ax.set_ylim(bottom=0)
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.005, 1.0))
+    _finish_margin_axis(ax, "task-space distance [m]")
     ax = axes[3]
     _shade_segments(ax, traj)
     ax.plot(
@@ -711,9 +714,7 @@ def margins_figure(plan: Plan) -> Figure:
             lw=1.0,
             label=f"threshold checks.tilt_limit_deg = {thr:g} deg",
         )
-    ax.set_ylabel("probe tilt [deg]")
-    ax.set_ylim(bottom=0)
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.005, 1.0))
+    _finish_margin_axis(ax, "probe tilt [deg]")
     ax.set_xlabel("time t [s]")
     for a in axes:
         a.grid(alpha=0.3)
