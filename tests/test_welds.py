@@ -98,8 +98,20 @@ def weld_length(weld, w0: float, w1: float) -> float:
 def section_length(weld: BranchWeld, u: float, r: float) -> float:
     """Run-pipe section length from the weld (r = r1) to radial distance r (quad, eq. 27)."""
     k = math.cos(u) ** 2
+    c = math.sqrt(k)
+    if c > 0.1:
+        # the paper's ellipse angle psi, r = (r2 / c) sin(psi), z = z0k + r2 cos(psi): a smooth
+        # integrand even next to the side of the run pipe, where dz/dr blows up
+        a = weld.r2 / c
 
-    def speed(x: float) -> float:
+        def speed_psi(psi: float) -> float:
+            return math.hypot(a * math.cos(psi), weld.r2 * math.sin(psi))
+
+        lo, hi = math.asin(weld.r1 / a), math.asin(min(r / a, 1.0))
+        val, _ = quad(speed_psi, lo, hi, epsabs=1e-14, epsrel=1e-13, limit=200)
+        return val
+
+    def speed(x: float) -> float:  # near cos u = 0 the side is far away: r is a fine parameter
         return math.sqrt(1.0 + (x * k) ** 2 / (weld.r2**2 - x * x * k))
 
     val, _ = quad(speed, weld.r1, r, epsabs=1e-14, epsrel=1e-13, limit=200)
