@@ -509,3 +509,36 @@ def test_sweep_offset_v_is_the_distance_from_the_weld_along_the_sweep(weld, side
         x1, x2 = q @ -e_b, -q[:, 2]
         ref = np.hypot(x1, x2) * np.arctan2(x2, x1)
     np.testing.assert_allclose(tr.v[sweep], ref, rtol=0, atol=1e-9)
+
+
+def _branch_solid_distance(weld, p):
+    """Signed distance of points from the branch pipe and the run pipe taken as solids [m]
+    (positive outside), written out here independently of the weld classes."""
+    axis = np.array([-np.sin(weld.gamma), np.cos(weld.gamma), 0.0])
+    rel = p - np.array([0.0, 0.0, weld.z0k])
+    to_run_axis = np.linalg.norm(rel - np.outer(rel @ axis, axis), axis=1)
+    run = to_run_axis - weld.r2
+    branch = np.where(p[:, 2] > weld.z0k, np.hypot(p[:, 0], p[:, 1]) - weld.r1, np.inf)
+    return np.minimum(run, branch)
+
+
+@pytest.mark.parametrize("side", ["run", "branch"])
+def test_approach_and_retract_stay_clear_of_the_pipes(side):
+    """The joint-space moves turn theta1 in the parked posture and change the posture at a fixed
+    azimuth, so the probe never passes through the run pipe (a straight joint-space move
+    from the end of a full turn back to home swept it 9 cm into the run pipe)."""
+    cfg = config_from_dict({"weld": {"type": "branch"}, "scan": {"side": side},
+                            "motion": {"sample_time": 0.02}})  # fmt: skip
+    plan = plan_scan(cfg)
+    tr = plan.trajectory
+    moving = np.isin(tr.kind, [KIND_CODES.index(SegmentKind.APPROACH),
+                               KIND_CODES.index(SegmentKind.RETRACT)])  # fmt: skip
+    clearance = _branch_solid_distance(plan.weld, tr.x[moving, :3])
+    assert clearance.min() > -1e-9
+    # the turn of theta1 happens in the home posture
+    home = np.asarray(cfg.motion.home)
+    joint_space = np.isnan(np.asarray(tr.segment_length)[tr.segment])  # not touch-down/lift-off
+    turning = joint_space & (np.abs(tr.dq[:, 0]) > 1e-9)
+    assert turning.sum() > 10
+    np.testing.assert_allclose(tr.q[turning, 1:], np.broadcast_to(home[1:], (turning.sum(), 3)),
+                               atol=1e-9)  # fmt: skip

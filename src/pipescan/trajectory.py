@@ -474,6 +474,34 @@ def _limits(manipulator: Manipulator) -> tuple[FloatArray, FloatArray, FloatArra
     )
 
 
+def _transit_moves(
+    q_from: FloatArray,
+    q_to: FloatArray,
+    home: FloatArray,
+    *,
+    theta1_first: bool,
+    limits: tuple[FloatArray, FloatArray, FloatArray],
+) -> list[MotionProfile]:
+    """The joint-space moves between ``home`` and a stand-off configuration, clear of the pipes.
+
+    ``theta1`` turns alone while the arm holds the home posture (``theta2, d3, theta4`` of
+    ``home``, which parks the probe clear of the work), and the posture changes at a fixed
+    azimuth: for the approach (``theta1_first``) turn first, then change the posture; for the
+    retract the reverse. Moves of zero length are left out.
+    """
+    if theta1_first:
+        via = np.concatenate([[q_to[0]], home[1:]])
+    else:
+        via = np.concatenate([[q_from[0]], home[1:]])
+    waypoints = [np.asarray(q_from, dtype=float), via, np.asarray(q_to, dtype=float)]
+    moves = [
+        joint_move(a, b, *limits)
+        for a, b in zip(waypoints[:-1], waypoints[1:], strict=True)
+        if np.max(np.abs(b - a)) > 1e-12
+    ]
+    return moves or [joint_move(waypoints[0], waypoints[-1], *limits)]
+
+
 def _theta1_turn_offset(
     manipulator: Manipulator, segments: Sequence[PathSegment], theta1_start: float
 ) -> float:
@@ -550,7 +578,8 @@ def build_trajectory(
 
     touch = Line(standoff_x[:3], p_first)
     lift = Line(p_last, p_last - motion.standoff * n_last)
-    pieces: list[_CartesianPiece | MotionProfile] = [joint_move(home, q_standoff, vel, acc, jrk)]
+    approach = _transit_moves(home, q_standoff, home, theta1_first=True, limits=(vel, acc, jrk))
+    pieces: list[_CartesianPiece | MotionProfile] = list(approach)
     pieces.append(
         _CartesianPiece(
             SegmentKind.APPROACH, touch, touch.length, first.surface, timed(touch.length),
@@ -570,9 +599,9 @@ def build_trajectory(
             fixed_normal=n_last,
         )
     )  # fmt: skip
-    kinds = [SegmentKind.APPROACH] + [p.kind for p in pieces[1:] if isinstance(p, _CartesianPiece)]
-    kinds.append(SegmentKind.RETRACT)
-    n_seg = len(pieces) + 1  # the retract joint move is timed once the lift-off end is known
+    kinds = [SegmentKind.APPROACH] * len(approach)
+    kinds += [p.kind for p in pieces if isinstance(p, _CartesianPiece)]
+    n_seg = len(pieces) + 2  # the retract joint moves are timed once the lift-off end is known
 
     # -- the global grid needs every duration; the retract's depends on the lift-off end pose,
     #    so the Cartesian pieces are sampled first on the grid of the known start times.
@@ -590,32 +619,35 @@ def build_trajectory(
     def grid_index(time: float) -> int:  # first grid index at or after ``time``
         return int(np.ceil(time / ts - 1e-9))
 
-    def local_times(i: int, end: float, is_last: bool) -> FloatArray:
-        # samples k T_S in [starts[i], end); the last segment also takes the first one >= end
-        k0 = grid_index(starts[i])
+    def local_times(start: float, end: float, is_last: bool) -> FloatArray:
+        # samples k T_S in [start, end); the last segment also takes the first one >= end
+        k0 = grid_index(start)
         k1 = grid_index(end) + (1 if is_last else 0)
-        return np.arange(k0, max(k0, k1)) * ts - starts[i]
+        return np.asarray(np.arange(k0, max(k0, k1)) * ts - start, dtype=np.float64)
 
     results: list[_Samples] = []
     q_prev = home
     phi_prev = phi_standoff
     for i, piece in enumerate(pieces):
+        tau = local_times(float(starts[i]), float(starts[i + 1]), False)
         if isinstance(piece, MotionProfile):
-            smp = _sample_joint_move(manipulator, piece, local_times(i, starts[i + 1], False))
+            smp = _sample_joint_move(manipulator, piece, tau)
         else:
-            tau = local_times(i, starts[i + 1], False)
             smp = _sample_cartesian(manipulator, piece, tau, q_prev, phi_prev)
         results.append(smp)
         q_prev, phi_prev = smp.q_end, smp.phi_end
         if progress is not None:
             progress(i + 1, n_seg)
-    retract = joint_move(q_prev, home, vel, acc, jrk)
-    durations.append(retract.duration)
-    results.append(
-        _sample_joint_move(
-            manipulator, retract, local_times(n_seg - 1, starts[-1] + retract.duration, True)
-        )
-    )
+    retract = _transit_moves(q_prev, home, home, theta1_first=False, limits=(vel, acc, jrk))
+    retract_starts = starts[-1] + np.concatenate([[0.0], np.cumsum([m.duration for m in retract])])
+    for j, move in enumerate(retract):
+        last_move = j == len(retract) - 1
+        tau = local_times(float(retract_starts[j]), float(retract_starts[j + 1]), last_move)
+        results.append(_sample_joint_move(manipulator, move, tau))
+        durations.append(move.duration)
+        kinds.append(SegmentKind.RETRACT)
+    starts = np.concatenate([starts[:-1], retract_starts])
+    n_seg = len(kinds)
     if progress is not None:
         progress(n_seg, n_seg)
 
@@ -624,7 +656,8 @@ def build_trajectory(
     codes = np.array([KIND_CODES.index(k) for k in kinds], dtype=np.int64)
     t = np.arange(int(sum(counts)), dtype=np.float64) * ts
     lengths = np.array(
-        [np.nan] + [p.length for p in pieces if isinstance(p, _CartesianPiece)] + [np.nan]
+        [p.length if isinstance(p, _CartesianPiece) else np.nan for p in pieces]
+        + [np.nan] * len(retract)
     )
 
     def cat(name: str) -> FloatArray:
