@@ -656,3 +656,67 @@ def test_normal_derivatives_along_curves_match_finite_differences(case):
         np.testing.assert_allclose(dn, fd1, rtol=0, atol=1e-8 * scale1)
         # and n'' against differences of n' (checked just above)
         np.testing.assert_allclose(ddn, fd2, rtol=0, atol=1e-7 * max(np.abs(fd2).max(), 1e-3))
+
+
+# --- clearance: signed distance from the pipes as solids -------------------------------------
+
+
+def _brute_elbow_distance(weld: ElbowWeld, p: np.ndarray) -> np.ndarray:
+    """Distance from the tube around the elbow's whole centreline (the pipe axis above the weld,
+    then the bend arc), by dense sampling of the arc, minus the tube radius."""
+    b = weld.bend_azimuth
+    eb = np.array([math.cos(b), math.sin(b), 0.0])
+    centre = np.array([0.0, 0.0, weld.z_weld]) + weld.bend_radius * eb
+    theta = np.linspace(0.0, weld.bend_angle, 40001)
+    arc = centre + weld.bend_radius * (
+        -np.cos(theta)[:, None] * eb - np.sin(theta)[:, None] * np.array([0.0, 0.0, 1.0])
+    )
+    to_arc = np.min(np.linalg.norm(p[:, None, :] - arc[None, :, :], axis=-1), axis=1)
+    r = np.hypot(p[:, 0], p[:, 1])
+    dz = np.minimum(p[:, 2] - weld.z_weld, 0.0)
+    to_axis = np.hypot(r, dz)  # distance from the half line Z >= z_weld of the pipe axis
+    return np.minimum(to_arc, to_axis) - weld.radius
+
+
+def test_elbow_clearance_against_dense_sampling_of_its_centreline():
+    weld = ElbowWeld(radius=0.3, bend_radius=0.45, bend_azimuth=0.7, bend_angle=math.pi / 2,
+                     z_weld=-0.35)  # fmt: skip
+    rng = np.random.default_rng(7)
+    p = rng.uniform([-0.8, -0.8, -1.0], [0.8, 0.8, 0.2], size=(400, 3))
+    ours = weld.clearance(p)
+    ref = _brute_elbow_distance(weld, p)
+    # compare on this side of the outlet's plane (through the bend axis, across e_b): beyond it
+    # the nearest part is the elbow's open outlet end, where the next pipe (not modelled) goes on
+    eb = np.array([math.cos(0.7), math.sin(0.7), 0.0])
+    q = p - (np.array([0.0, 0.0, -0.35]) + 0.45 * eb)
+    theta = np.arctan2(-q[:, 2], -(q @ eb))
+    keep = np.abs(theta) < math.pi / 2 - 0.05
+    assert keep.sum() > 200
+    np.testing.assert_allclose(ours[keep], ref[keep], atol=1e-8)
+    assert np.any(ours[keep] < 0) and np.any(ours[keep] > 0)
+
+
+def test_branch_and_pipe_clearance_against_closed_forms():
+    rng = np.random.default_rng(11)
+    p = rng.uniform([-0.7, -0.7, -1.3], [0.7, 0.7, 0.0], size=(500, 3))
+    weld = BranchWeld(r1=0.3, r2=0.35, z0k=-0.8, gamma=0.4)
+    axis = np.array([-math.sin(0.4), math.cos(0.4), 0.0])  # the run pipe's axis, Rz(gamma) y0
+    rel = p - np.array([0.0, 0.0, -0.8])
+    run = np.linalg.norm(np.cross(rel, axis), axis=1) - 0.35
+    branch = np.where(p[:, 2] > -0.8, np.hypot(p[:, 0], p[:, 1]) - 0.3, np.inf)
+    np.testing.assert_allclose(weld.clearance(p), np.minimum(run, branch), atol=1e-14)
+    for plain in (CircumferentialWeld(radius=0.25), LongitudinalWeld(radius=0.25)):
+        np.testing.assert_allclose(plain.clearance(p), np.hypot(p[:, 0], p[:, 1]) - 0.25,
+                                   atol=1e-14)  # fmt: skip
+
+
+@pytest.mark.parametrize("shape", [(), (5,), (2, 3, 2)])
+def test_clearance_batch_equals_loop(shape):
+    rng = np.random.default_rng(3)
+    p = rng.uniform(-0.6, 0.2, size=shape + (3,))
+    for weld in (BranchWeld(), ElbowWeld(), CircumferentialWeld()):
+        batch = weld.clearance(p)
+        assert batch.shape == shape
+        flat = p.reshape(-1, 3)
+        loop = np.array([weld.clearance(x) for x in flat]).reshape(shape)
+        np.testing.assert_array_equal(batch, loop)

@@ -47,6 +47,9 @@ __all__ = [
 REPORT_SCHEMA = "pipescan.report/1"
 #: Relative slack before a value counts as past its limit.
 LIMIT_RTOL = 1e-9
+#: How far [m] the probe point may dip into a pipe during a joint-space move before the
+#: ``clearance`` check reports it (rounding only).
+CLEARANCE_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -146,6 +149,7 @@ class Report:
     max_abs_dddq: tuple[float, ...]
     spacing: Mapping[str, Any]
     inputs: Mapping[str, Any] = field(default_factory=dict)
+    min_transit_clearance_m: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict: ``schema``, the measurements, ``violations`` and the inputs."""
@@ -206,6 +210,7 @@ def check_trajectory(
     path_length: float,
     spacing: Mapping[str, Any] | None = None,
     inputs: Mapping[str, Any] | None = None,
+    part: Any = None,
 ) -> Report:
     """Measure a trajectory against the joint limits and the checks' thresholds.
 
@@ -223,6 +228,10 @@ def check_trajectory(
     inputs : mapping, optional
         The inputs as used (``design, limits, weld, scan, motion, checks``), copied into the
         report.
+    part : object with ``clearance(points) -> (...)``, optional
+        The weld (its pipes as solids): the probe point must stay outside them during the
+        joint-space approach and retract moves (check ``clearance``, reported as
+        ``min_transit_clearance_m``). Without it the check is skipped and the key is null.
 
     Returns
     -------
@@ -311,6 +320,22 @@ def check_trajectory(
     else:
         max_tilt, tilt_t, tilt_seg = float("nan"), None, None
 
+    # clearance: the probe point stays outside the pipes during the joint-space moves (the
+    # touch-down and lift-off run along the surface normal, the scan on the surface)
+    min_clearance: float | None = None
+    transit = np.isnan(np.asarray(tr.segment_length, dtype=float))[seg]
+    if part is not None and np.any(transit):
+        clearance = np.full(len(tr), np.inf)
+        clearance[transit] = np.asarray(part.clearance(tr.x[transit, :3]), dtype=float)
+        min_clearance = float(np.min(clearance[transit]))
+        add(
+            "clearance",
+            -clearance - CLEARANCE_TOL,
+            clearance,
+            0.0,
+            "clearance of the probe from the pipes [m]",
+        )
+
     spacing_out: dict[str, Any] = dict(spacing or {})
     e_abs = spacing_out.get("e_abs_m")
     if e_abs is not None and math.isfinite(e_abs) and e_abs > checks.max_spacing_error:
@@ -348,4 +373,5 @@ def check_trajectory(
         max_abs_dddq=tuple(float(v) for v in np.max(np.abs(dddq), axis=0)),
         spacing=spacing_out,
         inputs=dict(inputs or {}),
+        min_transit_clearance_m=min_clearance,
     )

@@ -142,6 +142,7 @@ def plan_scan(config: PlanConfig, *, progress: Callable[[int, int], None] | None
         path_length=path.length,
         spacing=spacing_summary(path, config.scan.method.value),
         inputs=config.tables,
+        part=config.weld,
     )
     return Plan(
         config=config,

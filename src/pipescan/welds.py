@@ -722,6 +722,10 @@ class Weld(Protocol):
         """Grids ``(label, X, Y, Z)`` of the pipes near the weld (``extent`` [m]) for plotting."""
         ...
 
+    def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
+        """Signed distance of points from the part (the pipes as solids), positive outside [m]."""
+        ...
+
 
 class _WeldBase:
     """Shared behaviour of the four weld types."""
@@ -844,6 +848,13 @@ class CircumferentialWeld(_WeldBase):
         w0, w1 = _check_range(w0, w1, "CircumferentialWeld.offset_curve")
         return _circle_z(self.radius, self.z_weld + sign * float(v), w0, w1)
 
+    def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
+        """Signed distance of points from the part, the pipe taken as a solid [m], shape (...).
+
+        Positive outside the pipe, negative inside it (where the probe would collide).
+        """
+        return CylinderSurface(self.radius).distance(points)
+
     def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]:
         if side is not None:
             side = self.check_side(side)
@@ -958,6 +969,13 @@ class LongitudinalWeld(_WeldBase):
         w0, w1 = _check_range(w0, w1, "LongitudinalWeld.offset_curve")
         a = self.azimuth + sign * float(v) / self.radius
         return AxialLine(self.radius * math.cos(a), self.radius * math.sin(a), w0, w1)
+
+    def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
+        """Signed distance of points from the part, the pipe taken as a solid [m], shape (...).
+
+        Positive outside the pipe, negative inside it (where the probe would collide).
+        """
+        return CylinderSurface(self.radius).distance(points)
 
     def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]:
         if side is not None:
@@ -1094,6 +1112,20 @@ class ElbowWeld(_WeldBase):
         if s is Side.PIPE:
             return _circle_z(self.radius, self.z_weld + float(v), w0, w1)
         return TorusOffsetCurve(self.torus, float(v), self.alpha_shift, w0, w1)
+
+    def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
+        """Signed distance from the straight pipe (``Z >= z_weld``) and the elbow (bend angles
+        ``[0, bend_angle]``), both as solids [m]; positive outside both. The pipe that goes on
+        from the elbow's outlet is not modelled: beyond the outlet's plane only the straight
+        pipe counts. Negative inside (a collision)."""
+        p = np.asarray(points, dtype=float)
+        pipe = np.where(p[..., 2] >= self.z_weld, CylinderSurface(self.radius).distance(p), np.inf)
+        t = self.torus
+        q = p - t.centre
+        theta = np.arctan2(q @ t.e2, q @ t.e1)
+        on_bend = (theta >= 0.0) & (theta <= self.bend_angle)
+        bend = np.where(on_bend, TorusSurface(t).distance(p), np.inf)
+        return np.minimum(pipe, bend)
 
     def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]:
         if side is not None:
@@ -1238,6 +1270,14 @@ class BranchWeld(_WeldBase):
         if self.check_side(side) is Side.BRANCH:
             return CylinderSurface(self.r1)
         return CylinderSurface(self.r2, np.array([0.0, 0.0, self.z0k]), self.run_axis)
+
+    def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
+        """Signed distance from the branch pipe V1 (above the run pipe's axis) and the run pipe
+        V2, both as solids [m]; positive outside both, negative inside (a collision)."""
+        p = np.asarray(points, dtype=float)
+        run = self.surface(Side.RUN).distance(p)
+        branch = np.where(p[..., 2] > self.z0k, self.surface(Side.BRANCH).distance(p), np.inf)
+        return np.minimum(run, branch)
 
     def length_to_side(self, w0: float, w1: float) -> float:
         """Shortest run-side section length from the weld to V2's side over ``[w0, w1]`` [m]."""

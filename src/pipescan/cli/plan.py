@@ -195,6 +195,11 @@ def _summary(plan: Any, written: list[Path]) -> str:
             f"  tilt      max {rep.max_tilt_deg:.2f} deg at t = {rep.max_tilt_t_s:.2f} s, "
             f"segment {rep.max_tilt_segment} (<= {cfg.checks.tilt_limit_deg:g})"
         )
+    if rep.min_transit_clearance_m is not None:
+        lines.append(
+            f"  clearance min {rep.min_transit_clearance_m:.4f} m off the pipes during the "
+            "approach and retract moves (>= 0)"
+        )
     if sp.get("e_abs_m") is not None:
         lines.append(
             f"  spacing   d = {sp['d_m']:.6g} m, e_abs = {sp['e_abs_m']:.3g} m "
