@@ -216,6 +216,17 @@ def test_example_configs_load_and_plan(weld, pattern, capsys):
     assert plan.report.ok, [v.message for v in plan.report.violations]
 
 
+@pytest.mark.parametrize("weld", WELD_TYPE_NAMES)
+def test_example_config_pattern_comment_keeps_its_column(weld):
+    def comment_column(pattern):
+        line = next(
+            ln for ln in example_config(weld, pattern).splitlines() if ln.startswith("pattern =")
+        )
+        return line.index("#")
+
+    assert comment_column("simple") == comment_column("meander")
+
+
 def test_example_config_rejects_unknown_names(capsys):
     with pytest.raises(ConfigError, match=r"weld\.type = 'tee'"):
         example_config("tee")

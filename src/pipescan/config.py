@@ -456,4 +456,5 @@ def example_config(weld_type: str, pattern: str = "meander") -> str:
     marker = 'pattern = "meander"'
     if marker not in text:  # pragma: no cover - guards the shipped files
         raise _config_error("scan.pattern", f"example {weld_type}.toml has no '{marker}' line")
-    return text.replace(marker, f'pattern = "{pattern}"', 1)
+    # padded to the marker's width, so the line's comment stays in its column
+    return text.replace(marker, f'pattern = "{pattern}"'.ljust(len(marker)), 1)
