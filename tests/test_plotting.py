@@ -22,6 +22,7 @@ from pipescan.plotting.plan import (
     joints_figure,
     margins_figure,
     scene_figure,
+    spacing_figure,
     write_plan_figures,
 )
 from pipescan.urdf import link_points
@@ -69,6 +70,25 @@ def test_meander_figures_are_real_pngs(meander_plan, tmp_path):
     for p in written:
         _check_png(p, _SIZES[p.name])
     assert sorted(p.name for p in out.iterdir()) == sorted(_SIZES)  # no temp files left
+
+
+def _figure_texts(fig):
+    return [t.get_text() for ax in fig.axes for t in ax.texts]
+
+
+def test_spacing_figure_names_the_closing_gap_of_a_partial_span(meander_plan):
+    assert not meander_plan.path.spacing.full_turn
+    texts = _figure_texts(spacing_figure(meander_plan))
+    assert any("closing gap (last foot to the end of the span)" in t for t in texts), texts
+    assert not any("back to the first" in t for t in texts)
+
+
+def test_spacing_figure_names_the_closing_gap_of_a_full_turn():
+    scan = {"side": "above", "spacing": 0.3}
+    plan = plan_scan(config_from_dict(_small({"type": "circumferential"}, scan)))
+    assert plan.path.spacing.full_turn
+    texts = _figure_texts(spacing_figure(plan))
+    assert any("closing gap (last foot back to the first)" in t for t in texts), texts
 
 
 def test_pictures_into_a_file_path_is_bad_input(simple_plan, tmp_path):

@@ -745,10 +745,16 @@ def spacing_figure(plan: Plan) -> Figure | None:
     )
     closing = getattr(spacing, "closing_gap", None)
     if closing is not None and np.isfinite(closing):
+        # a full turn closes back on the first foot; a partial span ends short of its end
+        where = (
+            "last foot back to the first"
+            if getattr(spacing, "full_turn", False)
+            else "last foot to the end of the span"
+        )
         ax.text(
             0.01,
             0.97,
-            f"closing gap (last foot back to the first): {float(closing) * 1e3:.3f} mm",
+            f"closing gap ({where}): {float(closing) * 1e3:.3f} mm",
             transform=ax.transAxes,
             ha="left",
             va="top",
