@@ -163,3 +163,15 @@ def test_closed_stdout_pipe_is_no_traceback():
     err = proc.stderr.read().decode()
     assert proc.wait(timeout=60) == 141
     assert "Traceback" not in err and "BrokenPipe" not in err
+
+
+def test_fk_json_has_no_negative_zeros(capsys):
+    import json
+
+    from pipescan.cli import main
+
+    assert main(["fk", "0", "3.141592653589793", "0.3", "0", "--json"]) == 0
+    text = capsys.readouterr().out
+    assert "-0.0," not in text and "-0.0\n" not in text, text
+    info = json.loads(text)
+    assert info["transducer_axis"][1] == 0.0

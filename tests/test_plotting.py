@@ -73,7 +73,10 @@ def test_meander_figures_are_real_pngs(meander_plan, tmp_path):
 
 
 def _figure_texts(fig):
-    return [t.get_text() for ax in fig.axes for t in ax.texts]
+    """Every text of the figure's axes: free texts and the axis labels."""
+    return [t.get_text() for ax in fig.axes for t in ax.texts] + [
+        label for ax in fig.axes for label in (ax.get_xlabel(), ax.get_ylabel())
+    ]
 
 
 def test_spacing_figure_names_the_closing_gap_of_a_partial_span(meander_plan):

@@ -75,9 +75,10 @@ def _describe(manipulator: Any, q: np.ndarray) -> dict[str, Any]:
     kind = SingularityType(int(classify(manipulator.design, q)))
     outside = _limit_report(manipulator, q)
     return {
-        "q": {name: float(v) for name, v in zip(JOINT_NAMES, q, strict=True)},
-        "x": {name: float(v) for name, v in zip(TASK_NAMES, x, strict=True)},
-        "transducer_axis": [float(v) for v in manipulator.transducer_axis(q)],
+        # "+ 0.0" turns a negative zero into 0.0 in the printed and JSON output
+        "q": {name: float(v) + 0.0 for name, v in zip(JOINT_NAMES, q, strict=True)},
+        "x": {name: float(v) + 0.0 for name, v in zip(TASK_NAMES, x, strict=True)},
+        "transducer_axis": [float(v) + 0.0 for v in manipulator.transducer_axis(q)],
         "singularity": kind.name.lower(),
         "d3_margin_m": float(d3m),
         "rho_margin_m": float(rhom),

@@ -744,22 +744,17 @@ def spacing_figure(plan: Plan) -> Figure | None:
         k, err_mm, color="#1f77b4", width=0.8, label="true gap $-$ d, between sweeps k$-$1 and k"
     )
     closing = getattr(spacing, "closing_gap", None)
+    closing_note = ""
     if closing is not None and np.isfinite(closing):
-        # a full turn closes back on the first foot; a partial span ends short of its end
+        # a full turn closes back on the first foot; a partial span ends short of its end.
+        # Told under the axis, where it covers no bar.
         where = (
             "last foot back to the first"
             if getattr(spacing, "full_turn", False)
             else "last foot to the end of the span"
         )
-        ax.text(
-            0.01,
-            0.97,
-            f"closing gap ({where}): {float(closing) * 1e3:.3f} mm",
-            transform=ax.transAxes,
-            ha="left",
-            va="top",
-            fontsize=9,
-            bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "0.7", "alpha": 0.9},
+        closing_note = (
+            f"\nclosing gap ({where}): {float(closing) * 1e3:.3f} mm, not a sweep spacing"
         )
     ax.axhline(0.0, color="k", lw=0.8)
     method = getattr(getattr(plan.path, "spec", None), "method", None)
@@ -771,7 +766,7 @@ def spacing_figure(plan: Plan) -> Figure | None:
         f"max |error| = {float(e_abs) * 1e3:.3g} mm ({float(e_rel):.3g} %)",
         fontsize=11,
     )
-    ax.set_xlabel("gap number k (along the weld)")
+    ax.set_xlabel("gap number k (along the weld)" + closing_note)
     ax.set_ylabel("spacing error (true arc length - d) [mm]")
     ax.grid(alpha=0.3, axis="y")
     ax.legend(fontsize=9)
