@@ -487,7 +487,8 @@ def _transit_moves(
     ``theta1`` turns alone while the arm holds the home posture (``theta2, d3, theta4`` of
     ``home``, which parks the probe clear of the work), and the posture changes at a fixed
     azimuth: for the approach (``theta1_first``) turn first, then change the posture; for the
-    retract the reverse. Moves of zero length are left out.
+    retract the reverse. Moves of zero length are left out; when both are (the stand-off pose is
+    ``home`` itself), the one direct move is kept so that the segment list stays the same shape.
     """
     if theta1_first:
         via = np.concatenate([[q_to[0]], home[1:]])
