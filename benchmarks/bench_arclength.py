@@ -15,14 +15,14 @@ from collections.abc import Callable
 
 import numpy as np
 
-from pipescan.arclength import (
+from pipescan.geometry.arclength import (
     ArcLengthMethod,
     arc_length,
     curve_length,
     parameter_at_arc_length,
     spacing_parameters,
 )
-from pipescan.curves import CylinderIntersection
+from pipescan.geometry.curves import CylinderIntersection
 
 CASE = dict(r1=0.3, r2=0.35, z0k=-0.8, gamma=0.0)
 D, N = 0.03, 0.006

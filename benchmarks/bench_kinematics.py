@@ -15,7 +15,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from pipescan.manipulator import Design, forward, inverse, jacobian
+from pipescan.kinematics.manipulator import Design, forward, inverse, jacobian
 
 
 def bare_forward(d: Design, q: np.ndarray) -> np.ndarray:

@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from pipescan.config import load_config
-from pipescan.export import CSV_COLUMNS, write_report_json, write_trajectory_csv
-from pipescan.planner import plan_scan
+from pipescan.io.config import load_config
+from pipescan.io.export import CSV_COLUMNS, write_report_json, write_trajectory_csv
+from pipescan.planning.planner import plan_scan
 
 
 def _best(fn, repeat: int) -> tuple[float, object]:

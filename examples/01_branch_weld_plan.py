@@ -19,11 +19,11 @@ import sys
 import tempfile
 from pathlib import Path
 
-from pipescan.config import config_from_dict
-from pipescan.export import write_report_json, write_trajectory_csv
-from pipescan.planner import plan_scan
+from pipescan.io.config import config_from_dict
+from pipescan.io.export import write_report_json, write_trajectory_csv
+from pipescan.io.urdf import write_urdf
+from pipescan.planning.planner import plan_scan
 from pipescan.plotting.plan import write_plan_figures
-from pipescan.urdf import write_urdf
 
 
 def main(argv: list[str]) -> int:

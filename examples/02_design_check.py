@@ -24,17 +24,17 @@ from pathlib import Path
 
 import numpy as np
 
-from pipescan.manipulator import Design, Manipulator
-from pipescan.plotting.plan import save_figure
-from pipescan.scan import Pattern, ScanSpec, build_scan
-from pipescan.singularity import (
+from pipescan.geometry.welds import BranchWeld, CircumferentialWeld, Side
+from pipescan.kinematics.manipulator import Design, Manipulator
+from pipescan.kinematics.singularity import (
     distance_to_type1,
     distance_to_type2,
     joint_margins,
     type2_circle_geometry,
 )
-from pipescan.trajectory import orientation_from_normal
-from pipescan.welds import BranchWeld, CircumferentialWeld, Side
+from pipescan.planning.scan import Pattern, ScanSpec, build_scan
+from pipescan.planning.trajectory import orientation_from_normal
+from pipescan.plotting.plan import save_figure
 
 MIN_D3 = 0.05  # m, the default [checks] min_d3
 MIN_RHO = 0.05  # m, the default [checks] min_rho

@@ -24,9 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
-from pipescan.arclength import ArcLengthMethod, spacing_parameters
+from pipescan.geometry.arclength import ArcLengthMethod, spacing_parameters
+from pipescan.geometry.welds import BranchWeld
 from pipescan.plotting.plan import save_figure
-from pipescan.welds import BranchWeld
 
 D = 0.030  # m, sweep spacing d
 N = 0.006  # m, resolution of the taylor method

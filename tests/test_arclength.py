@@ -14,7 +14,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from pipescan.arclength import (
+from pipescan.errors import InputError
+from pipescan.geometry.arclength import (
     ArcLengthMethod,
     Spacing,
     SpacingMode,
@@ -24,7 +25,7 @@ from pipescan.arclength import (
     parameter_at_arc_length,
     spacing_parameters,
 )
-from pipescan.curves import (
+from pipescan.geometry.curves import (
     CircleArc,
     Curve,
     CylinderIntersection,
@@ -34,7 +35,6 @@ from pipescan.curves import (
     Torus,
     TorusCircle,
 )
-from pipescan.errors import InputError
 
 EXACT, TAYLOR, EQUI = ArcLengthMethod.EXACT, ArcLengthMethod.TAYLOR, ArcLengthMethod.EQUIDISTANT
 PAPER = CylinderIntersection(0.3, 0.35, -0.8, 0.0)

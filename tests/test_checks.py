@@ -8,11 +8,11 @@ import math
 import numpy as np
 import pytest
 
-from pipescan.checks import REPORT_SCHEMA, ChecksSpec, Violation, jsonable
-from pipescan.config import config_from_dict
 from pipescan.errors import InputError
-from pipescan.planner import plan_scan
-from pipescan.segments import SegmentKind
+from pipescan.io.config import config_from_dict
+from pipescan.planning.checks import REPORT_SCHEMA, ChecksSpec, Violation, jsonable
+from pipescan.planning.planner import plan_scan
+from pipescan.planning.segments import SegmentKind
 
 BASE = {
     "weld": {"type": "circumferential"},
@@ -169,7 +169,7 @@ def test_simple_scan_has_null_spacing_numbers():
 
 
 def test_jsonable_converts_nan_numpy_and_enums():
-    from pipescan.segments import SegmentKind
+    from pipescan.planning.segments import SegmentKind
 
     out = jsonable({"a": np.float64("nan"), "b": np.arange(3), "c": SegmentKind.SWEEP,
                     "d": (np.int64(2), math.inf), "e": np.bool_(True)})  # fmt: skip
@@ -228,8 +228,8 @@ def test_a_home_posture_inside_the_pipe_is_flagged_as_a_clearance_violation():
     """Home leaning in by 0.2 rad parks the probe at rho = a1 - 0.3 sin(0.2) - 0.15 = 0.240 m
     (radius 0.241 m with zk), inside the 0.30 m pipe: the approach and retract moves are
     flagged, at their worst sample."""
-    from pipescan.config import config_from_dict
-    from pipescan.planner import plan_scan
+    from pipescan.io.config import config_from_dict
+    from pipescan.planning.planner import plan_scan
 
     cfg = config_from_dict(
         {
@@ -254,8 +254,8 @@ def test_a_home_posture_inside_the_pipe_is_flagged_as_a_clearance_violation():
 
 
 def test_default_plans_keep_clear_of_the_pipes():
-    from pipescan.config import config_from_dict
-    from pipescan.planner import plan_scan
+    from pipescan.io.config import config_from_dict
+    from pipescan.planning.planner import plan_scan
 
     for weld in ("circumferential", "elbow", "branch"):
         plan = plan_scan(config_from_dict({"weld": {"type": weld}, "scan": {"span": 1.0},

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from pipescan.cli import main
-from pipescan.manipulator import DEFAULT_HOME, Manipulator, wrap_angle
+from pipescan.kinematics.manipulator import DEFAULT_HOME, Manipulator, wrap_angle
 
 HOME = ["0", str(math.pi), "0.3", "0"]
 

@@ -11,17 +11,17 @@ import tomllib
 import pytest
 
 from pipescan.cli import main
-from pipescan.config import (
+from pipescan.errors import ConfigError
+from pipescan.geometry.welds import BranchWeld, Side
+from pipescan.io.config import (
     WELD_TYPE_NAMES,
     config_from_dict,
     config_from_text,
     example_config,
     load_config,
 )
-from pipescan.errors import ConfigError
-from pipescan.planner import plan_scan
-from pipescan.scan import Pattern
-from pipescan.welds import BranchWeld, Side
+from pipescan.planning.planner import plan_scan
+from pipescan.planning.scan import Pattern
 
 SMALL = """
 [weld]

@@ -7,8 +7,9 @@ import pytest
 from scipy.integrate import quad
 from scipy.special import ellipe, ellipeinc
 
-from pipescan.arclength import arc_length, curve_length
-from pipescan.curves import (
+from pipescan.errors import InputError
+from pipescan.geometry.arclength import arc_length, curve_length
+from pipescan.geometry.curves import (
     CircleArc,
     Curve,
     CylinderIntersection,
@@ -18,7 +19,6 @@ from pipescan.curves import (
     Torus,
     TorusCircle,
 )
-from pipescan.errors import InputError
 
 TORUS = Torus([0.1, -0.2, -0.35], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0], 0.45, 0.3)
 

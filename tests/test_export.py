@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from pipescan import export
-from pipescan.config import config_from_dict
-from pipescan.export import CSV_COLUMNS, write_report_json, write_trajectory_csv
-from pipescan.planner import plan_scan
+from pipescan.io import export
+from pipescan.io.config import config_from_dict
+from pipescan.io.export import CSV_COLUMNS, write_report_json, write_trajectory_csv
+from pipescan.planning.planner import plan_scan
 
 
 @pytest.fixture(scope="module")

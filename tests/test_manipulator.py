@@ -15,7 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pipescan.errors import InputError, SingularityError, UnreachableError
-from pipescan.manipulator import (
+from pipescan.kinematics.manipulator import (
     BRANCHES,
     DEFAULT_HOME,
     Design,

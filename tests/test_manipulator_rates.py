@@ -14,7 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pipescan.errors import InputError, SingularityError
-from pipescan.manipulator import (
+from pipescan.kinematics.manipulator import (
     Design,
     Manipulator,
     forward,

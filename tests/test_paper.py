@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from pipescan.arclength import ArcLengthMethod
 from pipescan.cli import main
-from pipescan.paper import PAPER_PRINTED, PaperCase, compare_spacing_methods
+from pipescan.geometry.arclength import ArcLengthMethod
+from pipescan.planning.paper import PAPER_PRINTED, PaperCase, compare_spacing_methods
 
 R1, R2, Z0K, D, N = 0.3, 0.35, -0.8, 0.03, 0.006
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from pipescan.cli import main
-from pipescan.export import CSV_COLUMNS
+from pipescan.io.export import CSV_COLUMNS
 
 REPORT_KEYS = ["schema", "ok", "violations", "duration_s", "path_length_m", "samples", "segments",
                "min_d3_m", "min_rho_m", "max_tilt_deg", "max_abs_dq", "max_abs_ddq", "limits",
@@ -125,7 +125,7 @@ def test_csv_rows_parse_and_kinds_are_words(tmp_path, capsys):
 
 @pytest.mark.parametrize("below", ["", "sub/dir"])
 def test_output_path_that_is_a_file_is_bad_input(tmp_path, capsys, monkeypatch, below):
-    from pipescan import planner
+    from pipescan.planning import planner
 
     def no_planning(*args, **kwargs):
         raise AssertionError("planned although the output directory cannot be made")
@@ -191,7 +191,7 @@ def test_sample_time_longer_than_a_segment_is_bad_input(tmp_path, capsys):
 
 
 def test_write_failure_leaves_no_files_and_no_new_directory(tmp_path, capsys, monkeypatch):
-    from pipescan import export
+    from pipescan.io import export
 
     def disk_full(report, path):
         raise OSError(28, "No space left on device")

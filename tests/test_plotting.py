@@ -13,9 +13,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from PIL import Image
 
-from pipescan.config import config_from_dict
 from pipescan.errors import InputError
-from pipescan.planner import plan_scan
+from pipescan.io.config import config_from_dict
+from pipescan.io.urdf import link_points
+from pipescan.planning.planner import plan_scan
 from pipescan.plotting.animation import frame_samples, write_animation
 from pipescan.plotting.plan import (
     SCENE_POSES,
@@ -25,7 +26,6 @@ from pipescan.plotting.plan import (
     spacing_figure,
     write_plan_figures,
 )
-from pipescan.urdf import link_points
 
 # Figure sizes in inches at 110 dpi (plotting.plan._DPI)
 _SIZES = {
@@ -250,7 +250,7 @@ def test_animation_bad_directory(meander_plan, tmp_path):
 
 def test_modules_import_without_matplotlib():
     code = (
-        "import sys; import pipescan.plotting.plan, pipescan.plotting.animation, pipescan.urdf; "
+        "import sys; import pipescan.plotting.plan, pipescan.plotting.animation, pipescan.io.urdf; "
         "sys.exit(1 if 'matplotlib' in sys.modules else 0)"
     )
     assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pipescan.errors import InputError, LimitError
-from pipescan.profile import joint_move, path_profile
+from pipescan.planning.profile import joint_move, path_profile
 
 VEL = np.array([0.6, 1.0, 0.25, 1.5])
 ACC = np.array([1.5, 3.0, 0.6, 4.0])

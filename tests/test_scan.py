@@ -1,7 +1,7 @@
 """Scan patterns: every weld, both sides, simple and meander, against independent references.
 
 Offsets and weld arc lengths are measured with this suite's own formulas and scipy quadrature
-(see ``test_welds.py``), never with :mod:`pipescan.arclength`.
+(see ``test_welds.py``), never with :mod:`pipescan.geometry.arclength`.
 """
 
 from __future__ import annotations
@@ -22,17 +22,17 @@ from test_welds import (
     weld_point,
 )
 
-from pipescan.arclength import ArcLengthMethod, SpacingMode
 from pipescan.errors import ConfigError
-from pipescan.scan import Pattern, ScanPath, ScanSpec, build_scan
-from pipescan.segments import SegmentKind
-from pipescan.welds import (
+from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
+from pipescan.geometry.welds import (
     BranchWeld,
     CircumferentialWeld,
     ElbowWeld,
     LongitudinalWeld,
     Side,
 )
+from pipescan.planning.scan import Pattern, ScanPath, ScanSpec, build_scan
+from pipescan.planning.segments import SegmentKind
 
 
 def spline_tol(weld, side) -> float:

@@ -14,8 +14,8 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 from pipescan.errors import InputError
-from pipescan.manipulator import Design, forward, jacobian
-from pipescan.singularity import (
+from pipescan.kinematics.manipulator import Design, forward, jacobian
+from pipescan.kinematics.singularity import (
     SingularityType,
     classify,
     det_jacobian,

@@ -19,11 +19,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from pipescan.config import config_from_dict
-from pipescan.export import CSV_COLUMNS, write_trajectory_csv
-from pipescan.planner import plan_scan
-from pipescan.segments import SegmentKind
-from pipescan.trajectory import KIND_CODES
+from pipescan.io.config import config_from_dict
+from pipescan.io.export import CSV_COLUMNS, write_trajectory_csv
+from pipescan.planning.planner import plan_scan
+from pipescan.planning.segments import SegmentKind
+from pipescan.planning.trajectory import KIND_CODES
 
 SPANS = {"circumferential": 0.2, "longitudinal": 0.08, "elbow": 0.2, "branch": 0.2}
 SIDES = {
@@ -270,8 +270,8 @@ def test_tilt_is_angle_between_axis_and_normal(weld, side, pattern):
 
 @pytest.mark.parametrize("shape", [(), (5,), (2, 3, 2)])
 def test_orientation_rule_and_tilt_batch_equal_loop(shape):
-    from pipescan.manipulator import Manipulator
-    from pipescan.trajectory import orientation_from_normal, tilt_angle
+    from pipescan.kinematics.manipulator import Manipulator
+    from pipescan.planning.trajectory import orientation_from_normal, tilt_angle
 
     m = Manipulator.default()
     rng = np.random.default_rng(7)
@@ -293,12 +293,12 @@ def test_orientation_rule_and_tilt_batch_equal_loop(shape):
 
 
 def test_orientation_rule_on_a_cylinder_points_radially_inward():
-    from pipescan.manipulator import Manipulator
-    from pipescan.trajectory import orientation_from_normal
+    from pipescan.kinematics.manipulator import Manipulator
+    from pipescan.planning.trajectory import orientation_from_normal
 
     m = Manipulator.default()
     # with zk = 0 the arm plane contains the point: phi = pi exactly (probe pointing at z0)
-    from pipescan.manipulator import Design
+    from pipescan.kinematics.manipulator import Design
 
     m0 = Manipulator(Design(zk=0.0), m.limits)
     az = np.linspace(-3, 3, 7)
@@ -323,7 +323,7 @@ def test_orientation_rule_on_a_cylinder_points_radially_inward():
 )
 def test_motion_spec_rejects_bad_values(kwargs, exc, match):
     from pipescan import errors
-    from pipescan.trajectory import MotionSpec
+    from pipescan.planning.trajectory import MotionSpec
 
     with pytest.raises(getattr(errors, exc), match=match):
         MotionSpec(**kwargs)
@@ -331,15 +331,15 @@ def test_motion_spec_rejects_bad_values(kwargs, exc, match):
 
 def test_build_trajectory_needs_segments():
     from pipescan.errors import InputError
-    from pipescan.manipulator import Manipulator
-    from pipescan.trajectory import MotionSpec, build_trajectory
+    from pipescan.kinematics.manipulator import Manipulator
+    from pipescan.planning.trajectory import MotionSpec, build_trajectory
 
     with pytest.raises(InputError, match="scan path has no segments"):
         build_trajectory(Manipulator.default(), (), MotionSpec())
 
 
 def test_progress_is_reported_per_segment():
-    from pipescan.trajectory import build_trajectory
+    from pipescan.planning.trajectory import build_trajectory
 
     plan = planned("circumferential", "above", "meander")
     calls = []

@@ -14,8 +14,14 @@ from hypothesis import strategies as st
 
 from pipescan.cli import main
 from pipescan.errors import InputError
-from pipescan.manipulator import Design, JointLimits, Manipulator
-from pipescan.urdf import JOINT_NAMES, chain_transforms, link_points, urdf_from_design, write_urdf
+from pipescan.io.urdf import (
+    JOINT_NAMES,
+    chain_transforms,
+    link_points,
+    urdf_from_design,
+    write_urdf,
+)
+from pipescan.kinematics.manipulator import Design, JointLimits, Manipulator
 
 
 def _closed_form(design, q: np.ndarray) -> np.ndarray:

@@ -1,6 +1,7 @@
 """Weld geometry: parameters, surfaces and normals, sweep and offset curves, meshes.
 
-Every reference here is computed independently of :mod:`pipescan.welds`: signed distances and
+Every reference here is computed independently of :mod:`pipescan.geometry.welds`: signed
+distances and
 offsets from formulas re-derived in this file, arc lengths by ``scipy.integrate.quad``,
 derivatives by finite differences.
 """
@@ -16,7 +17,7 @@ from hypothesis import strategies as st
 from scipy.integrate import quad
 
 from pipescan.errors import ConfigError, InputError
-from pipescan.welds import (
+from pipescan.geometry.welds import (
     AxialLine,
     BranchWeld,
     CircumferentialWeld,

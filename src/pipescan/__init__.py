@@ -1,9 +1,10 @@
 """pipescan: scan planning for a 4-DoF RRPR pipe-weld inspection manipulator.
 
 The pipeline runs one way: a config (:func:`load_config`) becomes a plan (:func:`plan_scan`)
-whose trajectory and report are written by :mod:`pipescan.export`. The kinematic model is
-:class:`Manipulator`; the weld geometry lives in :mod:`pipescan.welds` and the scan patterns in
-:mod:`pipescan.scan`. Pictures are in :mod:`pipescan.plotting`, imported only when used.
+whose trajectory and report are written by :mod:`pipescan.io.export`. The kinematic model is
+:class:`Manipulator`; the weld geometry lives in :mod:`pipescan.geometry.welds` and the scan
+patterns in :mod:`pipescan.planning.scan`. Pictures are in :mod:`pipescan.plotting`, imported
+only when used.
 See ``README.md`` and ``docs/`` for the conventions.
 """
 
@@ -11,7 +12,15 @@ from __future__ import annotations
 
 import logging
 
-from pipescan.arclength import (
+from pipescan.errors import (
+    ConfigError,
+    InputError,
+    LimitError,
+    PipescanError,
+    SingularityError,
+    UnreachableError,
+)
+from pipescan.geometry.arclength import (
     ArcLengthMethod,
     Spacing,
     SpacingMode,
@@ -19,9 +28,7 @@ from pipescan.arclength import (
     parameter_at_arc_length,
     spacing_parameters,
 )
-from pipescan.checks import ChecksSpec, Report, Violation
-from pipescan.config import PlanConfig, config_from_dict, config_from_text, load_config
-from pipescan.curves import (
+from pipescan.geometry.curves import (
     CircleArc,
     Curve,
     CylinderIntersection,
@@ -31,24 +38,23 @@ from pipescan.curves import (
     Torus,
     TorusCircle,
 )
-from pipescan.errors import (
-    ConfigError,
-    InputError,
-    LimitError,
-    PipescanError,
-    SingularityError,
-    UnreachableError,
+from pipescan.geometry.welds import (
+    BranchWeld,
+    CircumferentialWeld,
+    ElbowWeld,
+    LongitudinalWeld,
+    Side,
 )
-from pipescan.export import write_report_json, write_trajectory_csv
-from pipescan.manipulator import BRANCHES, DEFAULT_HOME, Design, JointLimits, Manipulator
-from pipescan.planner import Plan, plan_scan
-from pipescan.scan import Pattern, ScanPath, ScanSpec, build_scan
-from pipescan.segments import PathSegment, SegmentKind
-from pipescan.singularity import SingularityType, classify
-from pipescan.trajectory import MotionSpec, Trajectory
-from pipescan.welds import BranchWeld, CircumferentialWeld, ElbowWeld, LongitudinalWeld, Side
-
-__version__ = "0.1.0"
+from pipescan.io.config import PlanConfig, config_from_dict, config_from_text, load_config
+from pipescan.io.export import write_report_json, write_trajectory_csv
+from pipescan.kinematics.manipulator import BRANCHES, DEFAULT_HOME, Design, JointLimits, Manipulator
+from pipescan.kinematics.singularity import SingularityType, classify
+from pipescan.planning.checks import ChecksSpec, Report, Violation
+from pipescan.planning.planner import Plan, plan_scan
+from pipescan.planning.scan import Pattern, ScanPath, ScanSpec, build_scan
+from pipescan.planning.segments import PathSegment, SegmentKind
+from pipescan.planning.trajectory import MotionSpec, Trajectory
+from pipescan.version import __version__
 
 logging.getLogger(__name__).addHandler(logging.NullHandler())
 

@@ -36,7 +36,7 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every sub-command registered."""
-    from pipescan import __version__
+    from pipescan.version import __version__
 
     parser = _Parser(
         prog="pipescan",

@@ -30,11 +30,11 @@ _TASK_HELP = ("X [m]", "Y [m]", "Z [m]", "phi [rad]")
 
 def _manipulator(config: str | None) -> tuple[Any, tuple[float, ...]]:
     """The manipulator and home configuration of ``config`` (None = the built-in default)."""
-    from pipescan.manipulator import DEFAULT_HOME, Manipulator
+    from pipescan.kinematics.manipulator import DEFAULT_HOME, Manipulator
 
     if config is None:
         return Manipulator.default(), tuple(DEFAULT_HOME)
-    from pipescan.config import load_config
+    from pipescan.io.config import load_config
 
     loaded = load_config(config)
     return loaded.manipulator, tuple(loaded.motion.home)
@@ -55,7 +55,7 @@ def _fmt(value: float, unit: str) -> str:
 
 def _limit_report(manipulator: Any, q: np.ndarray) -> list[str]:
     """Names of the joints outside their position range."""
-    from pipescan.manipulator import JOINT_NAMES
+    from pipescan.kinematics.manipulator import JOINT_NAMES
 
     lim = manipulator.limits
     return [
@@ -67,8 +67,8 @@ def _limit_report(manipulator: Any, q: np.ndarray) -> list[str]:
 
 def _describe(manipulator: Any, q: np.ndarray) -> dict[str, Any]:
     """Everything the commands report about one configuration (JSON-ready)."""
-    from pipescan.manipulator import JOINT_NAMES, TASK_NAMES
-    from pipescan.singularity import SingularityType, classify, joint_margins
+    from pipescan.kinematics.manipulator import JOINT_NAMES, TASK_NAMES
+    from pipescan.kinematics.singularity import SingularityType, classify, joint_margins
 
     x = manipulator.forward(q)
     d3m, rhom = joint_margins(manipulator.design, q)
@@ -128,7 +128,7 @@ def _run_fk(args: argparse.Namespace) -> int:
 
 
 def _run_ik(args: argparse.Namespace) -> int:
-    from pipescan.manipulator import BRANCHES
+    from pipescan.kinematics.manipulator import BRANCHES
 
     manipulator, home = _manipulator(args.config)
     x = np.array([_finite(n, getattr(args, n)) for n in ("X", "Y", "Z", "PHI")])

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 from pipescan.errors import InputError
 
 if TYPE_CHECKING:
-    from pipescan.paper import PaperComparison
+    from pipescan.planning.paper import PaperComparison
 
 __all__ = ["register", "format_table"]
 
@@ -41,7 +41,7 @@ def _fmt(value: float | None, spec: str) -> str:
 
 def format_table(comparison: PaperComparison) -> str:
     """The comparison as a plain-text table (our figures beside the paper's printed ones)."""
-    from pipescan.paper import PAPER_PRINTED
+    from pipescan.planning.paper import PAPER_PRINTED
 
     c = comparison.case
     lines = [
@@ -90,7 +90,7 @@ def format_table(comparison: PaperComparison) -> str:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from pipescan.paper import compare_spacing_methods
+    from pipescan.planning.paper import compare_spacing_methods
 
     if args.plot is not None:
         if args.plot.suffix.lower() != ".png":

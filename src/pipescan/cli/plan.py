@@ -58,7 +58,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _example(args: argparse.Namespace) -> int:
-    from pipescan.config import example_config
+    from pipescan.io.config import example_config
 
     sys.stdout.write(example_config(args.weld, args.pattern))
     return 0
@@ -124,10 +124,10 @@ def _check_animation_path(path: Path, out: Path) -> None:
 
 
 def _plan(args: argparse.Namespace) -> int:
-    from pipescan.config import load_config
     from pipescan.errors import InputError
-    from pipescan.export import write_report_json, write_trajectory_csv
-    from pipescan.planner import plan_scan
+    from pipescan.io.config import load_config
+    from pipescan.io.export import write_report_json, write_trajectory_csv
+    from pipescan.planning.planner import plan_scan
 
     config = load_config(args.config)
     out = Path(args.out)

@@ -12,8 +12,8 @@ __all__ = ["register"]
 
 
 def _run(args: argparse.Namespace) -> int:
-    from pipescan.config import load_config
-    from pipescan.urdf import urdf_from_design, write_urdf
+    from pipescan.io.config import load_config
+    from pipescan.io.urdf import urdf_from_design, write_urdf
 
     manipulator = load_config(args.config).manipulator
     if args.output == "-":

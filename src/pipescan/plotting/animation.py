@@ -2,7 +2,7 @@
 
 The trajectory is subsampled to a length and frame rate a person watches (by default 20 s at
 15 frames per second, or the plan's real duration when it is shorter); the title shows the
-elapsed plan time. The arm is drawn from :func:`pipescan.urdf.link_points`, the same chain as
+elapsed plan time. The arm is drawn from :func:`pipescan.io.urdf.link_points`, the same chain as
 the URDF and the 3D scene. matplotlib (an Agg canvas, outside pyplot) and its Pillow writer
 are imported only here, inside the function; the GIF is written to a temporary file and
 renamed into place.
@@ -19,7 +19,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pipescan.errors import InputError
-from pipescan.export import _atomic_temp
+from pipescan.io.export import _atomic_temp
+from pipescan.io.urdf import link_points
 from pipescan.plotting.plan import (
     KIND_COLOURS,
     _set_equal_3d,
@@ -32,12 +33,11 @@ from pipescan.plotting.plan import (
     scan_region,
     view_azimuth,
 )
-from pipescan.urdf import link_points
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    from pipescan.planner import Plan
+    from pipescan.planning.planner import Plan
 
 __all__ = ["frame_samples", "write_animation"]
 

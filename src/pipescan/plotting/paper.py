@@ -8,10 +8,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from pipescan.export import atomic_writer
+from pipescan.io.export import atomic_writer
 
 if TYPE_CHECKING:
-    from pipescan.paper import PaperComparison
+    from pipescan.planning.paper import PaperComparison
 
 __all__ = ["write_paper_figure"]
 
@@ -34,7 +34,7 @@ def write_paper_figure(comparison: PaperComparison, path: str | os.PathLike[str]
     Parameters
     ----------
     comparison : PaperComparison
-        From :func:`pipescan.paper.compare_spacing_methods`.
+        From :func:`pipescan.planning.paper.compare_spacing_methods`.
     path : path-like
         The PNG file to write (atomically); its directory must exist.
 

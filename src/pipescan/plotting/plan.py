@@ -3,7 +3,7 @@
 matplotlib is imported inside the functions (figures on their own Agg canvas, outside pyplot), so
 importing this module costs nothing. Every file is written atomically.
 
-The manipulator is drawn from :func:`pipescan.urdf.link_points`, the chain that the URDF
+The manipulator is drawn from :func:`pipescan.io.urdf.link_points`, the chain that the URDF
 export uses and whose end is the forward model's transducer point, so the drawn arm reaches
 the path point of its pose.
 """
@@ -21,16 +21,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pipescan.errors import InputError
-from pipescan.export import atomic_writer
-from pipescan.segments import SegmentKind
-from pipescan.urdf import link_points
+from pipescan.io.export import atomic_writer
+from pipescan.io.urdf import link_points
+from pipescan.planning.segments import SegmentKind
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
     from mpl_toolkits.mplot3d.axes3d import Axes3D
 
-    from pipescan.planner import Plan
+    from pipescan.planning.planner import Plan
 
 __all__ = [
     "KIND_COLOURS",
@@ -291,7 +291,7 @@ def clamp_ring(design: Any, n: int = 120) -> NDArray[np.float64]:
 def draw_singular_varieties(ax: Axes3D, plan: Plan, z_range: tuple[float, float]) -> None:
     """Type-1 cylinder (radius ``|zk|``) over the scene's Z range and type-2 circles for the
     orientations the scan uses (paper eqs. 17 and 18)."""
-    from pipescan.singularity import type2_circle
+    from pipescan.kinematics.singularity import type2_circle
 
     design = plan.manipulator.design
     traj = plan.trajectory
@@ -650,7 +650,7 @@ def margins_figure(plan: Plan) -> Figure:
     ----------
     ``det J = -d3 rho`` and the varieties of paper eqs. 15-18.
     """
-    from pipescan.singularity import distance_to_type1, distance_to_type2, joint_margins
+    from pipescan.kinematics.singularity import distance_to_type1, distance_to_type2, joint_margins
 
     traj = plan.trajectory
     design = plan.manipulator.design

@@ -11,7 +11,8 @@ evaluated by :func:`chain_transforms` and :func:`link_points`, draws the manipul
 pictures, so what is drawn and what is exported are one model.
 
 URDF limits carry position and velocity only: URDF has no acceleration or jerk limits, so those
-of :class:`~pipescan.manipulator.JointLimits` are not written (MoveIt users put them in their
+of :class:`~pipescan.kinematics.manipulator.JointLimits` are not written (MoveIt users put
+them in their
 ``joint_limits.yaml``). pipescan does not model forces: the required ``effort`` attribute is
 written as given by the caller (0 by default, meaning "not modelled"). Links have simple visual
 geometry (boxes and cylinders) so the model shows in RViz; there are no inertials or collision
@@ -34,10 +35,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import InputError
-from pipescan.export import atomic_write_text
+from pipescan.io.export import atomic_write_text
 
 if TYPE_CHECKING:  # pragma: no cover - import only for the type checker
-    from pipescan.manipulator import Design, JointLimits, Manipulator
+    from pipescan.kinematics.manipulator import Design, JointLimits, Manipulator
 
 __all__ = [
     "JOINT_NAMES",

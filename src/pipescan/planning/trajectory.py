@@ -1,7 +1,7 @@
 """The timed trajectory of a scan: task and joint samples on one global time grid.
 
-A scan path (the ordered :class:`~pipescan.segments.PathSegment` tuple of
-:func:`pipescan.scan.build_scan`) becomes a trajectory in five parts, each run from rest to
+A scan path (the ordered :class:`~pipescan.planning.segments.PathSegment` tuple of
+:func:`pipescan.planning.scan.build_scan`) becomes a trajectory in five parts, each run from rest to
 rest:
 
 1. approach: a joint-space move from ``home`` to the stand-off configuration, the inverse of the
@@ -35,12 +35,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from pipescan.arclength import ArcLengthMethod, parameter_at_arc_length
-from pipescan.curves import Curve, Line
 from pipescan.errors import InputError
-from pipescan.manipulator import Manipulator
-from pipescan.profile import MotionProfile, check_limit, joint_move, path_profile
-from pipescan.segments import PathSegment, SegmentKind, Surface, WeldCoordinates
+from pipescan.geometry.arclength import ArcLengthMethod, parameter_at_arc_length
+from pipescan.geometry.curves import Curve, Line
+from pipescan.kinematics.manipulator import Manipulator
+from pipescan.planning.profile import MotionProfile, check_limit, joint_move, path_profile
+from pipescan.planning.segments import PathSegment, SegmentKind, Surface, WeldCoordinates
 
 __all__ = [
     "KIND_CODES",

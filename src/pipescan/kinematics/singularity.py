@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import InputError
-from pipescan.manipulator import (
+from pipescan.kinematics.manipulator import (
     DEFAULT_SINGULAR_TOL,
     JOINT_NAMES,
     TASK_NAMES,

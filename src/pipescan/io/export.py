@@ -129,7 +129,7 @@ def write_trajectory_csv(trajectory: Any, path: str | os.PathLike[str]) -> Path:
 
     Parameters
     ----------
-    trajectory : pipescan.trajectory.Trajectory
+    trajectory : pipescan.planning.trajectory.Trajectory
     path : path-like
         Target file; its directory must exist.
 

@@ -40,8 +40,8 @@ import numpy as np
 from numpy.polynomial.legendre import leggauss
 from numpy.typing import ArrayLike, NDArray
 
-from pipescan.curves import Curve, Reversed
 from pipescan.errors import InputError
+from pipescan.geometry.curves import Curve, Reversed
 
 __all__ = [
     "ArcLengthMethod",

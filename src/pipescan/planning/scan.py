@@ -13,8 +13,9 @@ the last gap (the shorter closing gap) is not indexed across and the scan ends a
 foot; with ``EVEN`` spacing every gap is ``d'`` and the scan likewise ends at the last foot,
 one gap short of the first.
 
-Each :class:`~pipescan.segments.PathSegment` carries its exact ``length``, its ``surface`` and
-its weld ``coordinates``: for a sweep ``u`` is the arc length along the weld from the first
+Each :class:`~pipescan.planning.segments.PathSegment` carries its exact ``length``, its
+``surface`` and its weld ``coordinates``: for a sweep ``u`` is the arc length along the weld
+from the first
 foot to its foot and ``v`` the distance along the sweep curve from the weld; for index moves and
 the simple path ``u`` follows the current weld parameter and ``v`` is constant.
 
@@ -33,17 +34,17 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from pipescan.arclength import (
+from pipescan.errors import ConfigError, InputError
+from pipescan.geometry.arclength import (
     ArcLengthMethod,
     Spacing,
     SpacingMode,
     curve_length,
     spacing_parameters,
 )
-from pipescan.curves import CircleArc, Curve, Line, Reversed, TorusCircle
-from pipescan.errors import ConfigError, InputError
-from pipescan.segments import PathSegment, SegmentKind
-from pipescan.welds import AxialLine, Side, Weld, _check_finite
+from pipescan.geometry.curves import CircleArc, Curve, Line, Reversed, TorusCircle
+from pipescan.geometry.welds import AxialLine, Side, Weld, _check_finite
+from pipescan.planning.segments import PathSegment, SegmentKind
 
 __all__ = ["Pattern", "Side", "ScanSpec", "ScanPath", "build_scan", "segment_length"]
 
@@ -375,7 +376,7 @@ def build_scan(weld: Weld, spec: ScanSpec) -> ScanPath:
     Parameters
     ----------
     weld : Weld
-        One of :class:`~pipescan.welds.CircumferentialWeld`, ``LongitudinalWeld``,
+        One of :class:`~pipescan.geometry.welds.CircumferentialWeld`, ``LongitudinalWeld``,
         ``ElbowWeld``, ``BranchWeld``.
     spec : ScanSpec
 

@@ -1,9 +1,10 @@
 """The product's main job: a config becomes a scan path, a timed trajectory and a report.
 
 ``plan_scan(config)`` runs the pipeline of ``DESIGN.md`` one way: weld + scan spec -> path
-segments (:func:`pipescan.scan.build_scan`) -> timed task and joint trajectory
-(:func:`pipescan.trajectory.build_trajectory`) -> checks (:func:`pipescan.checks.check_trajectory`).
-Nothing is written here; :mod:`pipescan.export` and the CLI write the files.
+segments (:func:`pipescan.planning.scan.build_scan`) -> timed task and joint trajectory
+(:func:`pipescan.planning.trajectory.build_trajectory`) -> checks
+(:func:`pipescan.planning.checks.check_trajectory`).
+Nothing is written here; :mod:`pipescan.io.export` and the CLI write the files.
 """
 
 from __future__ import annotations
@@ -14,13 +15,13 @@ from typing import Any
 
 import numpy as np
 
-from pipescan.checks import Report, check_trajectory
-from pipescan.config import PlanConfig
 from pipescan.errors import ConfigError, SingularityError, UnreachableError
-from pipescan.manipulator import Manipulator
-from pipescan.scan import ScanPath, build_scan
-from pipescan.trajectory import Trajectory, build_trajectory
-from pipescan.welds import Weld
+from pipescan.geometry.welds import Weld
+from pipescan.kinematics.manipulator import Manipulator
+from pipescan.planning.checks import Report, check_trajectory
+from pipescan.planning.plan_config import PlanConfig
+from pipescan.planning.scan import ScanPath, build_scan
+from pipescan.planning.trajectory import Trajectory, build_trajectory
 
 __all__ = ["Plan", "plan_scan", "spacing_summary"]
 
@@ -101,7 +102,7 @@ def plan_scan(config: PlanConfig, *, progress: Callable[[int, int], None] | None
     Parameters
     ----------
     config : PlanConfig
-        From :func:`pipescan.config.load_config`.
+        From :func:`pipescan.io.config.load_config`.
     progress : callable (done, total), optional
         Called as the trajectory's segments are sampled.
 

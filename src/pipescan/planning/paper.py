@@ -1,7 +1,8 @@
 """Reproduction of the paper's section 3.1 comparison of arc-length spacing methods.
 
 Sweep feet are spaced ``d`` apart along the branch weld centreline (eq. 19) for one turn from
-``phi_start``, by each :class:`~pipescan.arclength.ArcLengthMethod`; the true arc length of every
+``phi_start``, by each :class:`~pipescan.geometry.arclength.ArcLengthMethod`; the true arc
+length of every
 full segment between consecutive feet is measured by accurate quadrature, and the errors and
 spread of the segment lengths are gathered. The shorter closing segment of the turn is reported
 apart and left out of the statistics.
@@ -24,8 +25,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from pipescan.arclength import ArcLengthMethod, Spacing, SpacingMode, spacing_parameters
-from pipescan.curves import CylinderIntersection
+from pipescan.geometry.arclength import ArcLengthMethod, Spacing, SpacingMode, spacing_parameters
+from pipescan.geometry.curves import CylinderIntersection
 
 __all__ = [
     "PaperCase",
@@ -199,7 +200,8 @@ def _figures(method: ArcLengthMethod, spacing: Spacing) -> MethodFigures:
 def compare_spacing_methods(case: PaperCase | None = None) -> PaperComparison:
     """Space feet ``d`` apart over one turn of the branch weld by each method, and measure them.
 
-    Each method is called as the planner calls it: :func:`~pipescan.arclength.spacing_parameters`
+    Each method is called as the planner calls it:
+    :func:`~pipescan.geometry.arclength.spacing_parameters`
     with ``SpacingMode.FIXED`` over one full turn from ``phi_start``. ``TAYLOR`` steps foot to
     foot with eq. 25 (``S = d``), ``EQUIDISTANT`` with ``Delta phi = d / R1``.
 

@@ -18,28 +18,27 @@ from __future__ import annotations
 import math
 import tomllib
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field, fields
+from dataclasses import fields
 from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal, TypeVar
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from pipescan.arclength import ArcLengthMethod, SpacingMode
-from pipescan.checks import ChecksSpec
 from pipescan.errors import ConfigError, PipescanError
-from pipescan.manipulator import Design, JointLimits, Manipulator
-from pipescan.scan import Pattern, ScanSpec
-from pipescan.trajectory import MotionSpec
-from pipescan.welds import (
+from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
+from pipescan.geometry.welds import (
     WELD_TYPES,
     BranchWeld,
     CircumferentialWeld,
     ElbowWeld,
     LongitudinalWeld,
-    Side,
-    Weld,
 )
+from pipescan.kinematics.manipulator import Design, JointLimits, Manipulator
+from pipescan.planning.checks import ChecksSpec
+from pipescan.planning.plan_config import PlanConfig
+from pipescan.planning.scan import Pattern, ScanSpec
+from pipescan.planning.trajectory import MotionSpec
 
 __all__ = [
     "PlanConfig",
@@ -249,38 +248,6 @@ def _build(table: str, make: Callable[[], T]) -> T:
 # --------------------------------------------------------------------------------------------
 # the plan configuration
 # --------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class PlanConfig:
-    """A validated plan configuration.
-
-    Attributes
-    ----------
-    manipulator : Manipulator
-        Design and joint limits.
-    weld : Weld
-        The weld to scan.
-    side : Side
-        The side of the weld scanned (``scan.side``, or the weld's first side).
-    scan : ScanSpec
-    motion : MotionSpec
-        Path limits, sample time, home and ``scan.standoff``.
-    checks : ChecksSpec
-    tables : dict
-        Every key of every table as used (defaults filled in), for the report.
-    source : str
-        Where the config came from (a path, or ``"<built-in default>"``).
-    """
-
-    manipulator: Manipulator
-    weld: Weld
-    side: Side
-    scan: ScanSpec
-    motion: MotionSpec
-    checks: ChecksSpec
-    tables: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
-    source: str = "<config>"
-
-
 def config_from_dict(data: Mapping[str, Any], *, source: str = "<config>") -> PlanConfig:
     """Validate a config given as nested dicts (the parsed TOML).
 

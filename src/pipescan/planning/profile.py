@@ -29,7 +29,7 @@ import ruckig
 from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import InputError, LimitError
-from pipescan.manipulator import JOINT_NAMES
+from pipescan.kinematics.manipulator import JOINT_NAMES
 
 __all__ = ["MotionProfile", "path_profile", "joint_move", "check_limit"]
 
@@ -360,7 +360,7 @@ def joint_move(
     ------
     LimitError
         If a limit is not finite and > 0 (the message names ``limits.<field>[joint]``, with
-        the joint names of :mod:`pipescan.manipulator` when there are four).
+        the joint names of :mod:`pipescan.kinematics.manipulator` when there are four).
     InputError
         If ``start`` or ``target`` is not finite or their shapes differ.
     """

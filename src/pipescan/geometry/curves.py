@@ -3,7 +3,7 @@
 Every curve evaluates its position and first two derivatives with respect to its own parameter
 ``u`` over an array of parameters, and states the parameter interval it is defined on. The
 primitives here have analytic derivatives; none of them needs to be parametrized by arc length
-(that is the job of :mod:`pipescan.arclength`).
+(that is the job of :mod:`pipescan.geometry.arclength`).
 
 All positions are in the base frame F0 of the manipulator (``z0`` is the axis of the pipe the
 manipulator is clamped around), in metres.

@@ -2,8 +2,9 @@
 
 Every weld is a frozen, validated dataclass with the same face:
 
-- ``centreline``: the weld centreline as a :class:`~pipescan.curves.Curve` whose parameter is the
-  *weld parameter* ``w`` of ``spec/WELDS.md`` (the base-frame azimuth for the circumferential,
+- ``centreline``: the weld centreline as a :class:`~pipescan.geometry.curves.Curve` whose
+  parameter is the *weld parameter* ``w`` of ``spec/WELDS.md`` (the base-frame azimuth for the
+  circumferential,
   elbow and branch welds, the height ``Z`` for the longitudinal seam);
 - ``sides``: the :class:`Side` values a scan may take;
 - ``surface(side)``: the part surface on that side (signed distance, inward normal);
@@ -35,7 +36,8 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import special
 from scipy.interpolate import make_interp_spline
 
-from pipescan.curves import (
+from pipescan.errors import ConfigError, InputError
+from pipescan.geometry.curves import (
     CircleArc,
     Curve,
     CylinderIntersection,
@@ -47,7 +49,6 @@ from pipescan.curves import (
     _params,
     _stack,
 )
-from pipescan.errors import ConfigError, InputError
 
 __all__ = [
     "Side",
@@ -248,7 +249,7 @@ class CylinderSurface:
 
 @dataclass(frozen=True)
 class TorusSurface:
-    """Outer surface of a pipe bend: the whole torus of :class:`~pipescan.curves.Torus`.
+    """Outer surface of a pipe bend: the whole torus of :class:`~pipescan.geometry.curves.Torus`.
 
     Distances are measured to the full torus (every bend angle), not only to the elbow's
     ``[0, bend_angle]`` part.
@@ -584,7 +585,7 @@ class _ArcOffset:
     v_start: float
 
     def __call__(self, p: ArrayLike) -> NDArray[np.float64]:
-        from pipescan.arclength import arc_length
+        from pipescan.geometry.arclength import arc_length
 
         p = np.asarray(p, dtype=float)
         a = self.curve.interval[0]
@@ -1255,7 +1256,7 @@ class BranchWeld(_WeldBase):
         Integrates between consecutive sorted parameters and sums, so a long batch of
         parameters costs one short quadrature each.
         """
-        from pipescan.arclength import arc_length
+        from pipescan.geometry.arclength import arc_length
 
         w = np.asarray(w, dtype=float)
         flat = np.append(w.ravel(), float(w0))

@@ -30,10 +30,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from pipescan import singularity
 from pipescan.errors import InputError
-from pipescan.manipulator import JOINT_NAMES, Manipulator
-from pipescan.trajectory import Trajectory
+from pipescan.kinematics import singularity
+from pipescan.kinematics.manipulator import JOINT_NAMES, Manipulator
+from pipescan.planning.trajectory import Trajectory
 
 __all__ = [
     "REPORT_SCHEMA",

@@ -14,7 +14,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from pipescan.curves import Curve
+from pipescan.geometry.curves import Curve
 
 __all__ = ["SegmentKind", "Surface", "WeldCoordinates", "PathSegment"]
 
