@@ -32,7 +32,8 @@ from pipescan.kinematics.singularity import (
     joint_margins,
     type2_circle_geometry,
 )
-from pipescan.planning.scan import Pattern, ScanSpec, build_scan
+from pipescan.planning.scan import build_scan
+from pipescan.planning.scan_spec import Pattern, ScanSpec
 from pipescan.planning.trajectory import orientation_from_normal
 from pipescan.plotting.plan import save_figure
 

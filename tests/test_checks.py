@@ -10,7 +10,8 @@ import pytest
 
 from pipescan.errors import InputError
 from pipescan.io.config import config_from_dict
-from pipescan.planning.checks import REPORT_SCHEMA, ChecksSpec, Violation, jsonable
+from pipescan.planning.checks import REPORT_SCHEMA, Violation, jsonable
+from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.planner import plan_scan
 from pipescan.planning.segments import SegmentKind
 

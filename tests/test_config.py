@@ -21,7 +21,7 @@ from pipescan.io.config import (
     load_config,
 )
 from pipescan.planning.planner import plan_scan
-from pipescan.planning.scan import Pattern
+from pipescan.planning.scan_spec import Pattern
 
 SMALL = """
 [weld]

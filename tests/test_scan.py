@@ -31,7 +31,8 @@ from pipescan.geometry.welds import (
     LongitudinalWeld,
     Side,
 )
-from pipescan.planning.scan import Pattern, ScanPath, ScanSpec, build_scan
+from pipescan.planning.scan import ScanPath, build_scan
+from pipescan.planning.scan_spec import Pattern, ScanSpec
 from pipescan.planning.segments import SegmentKind
 
 

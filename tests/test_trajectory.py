@@ -323,7 +323,7 @@ def test_orientation_rule_on_a_cylinder_points_radially_inward():
 )
 def test_motion_spec_rejects_bad_values(kwargs, exc, match):
     from pipescan import errors
-    from pipescan.planning.trajectory import MotionSpec
+    from pipescan.planning.motion_spec import MotionSpec
 
     with pytest.raises(getattr(errors, exc), match=match):
         MotionSpec(**kwargs)
@@ -332,7 +332,8 @@ def test_motion_spec_rejects_bad_values(kwargs, exc, match):
 def test_build_trajectory_needs_segments():
     from pipescan.errors import InputError
     from pipescan.kinematics.manipulator import Manipulator
-    from pipescan.planning.trajectory import MotionSpec, build_trajectory
+    from pipescan.planning.motion_spec import MotionSpec
+    from pipescan.planning.trajectory import build_trajectory
 
     with pytest.raises(InputError, match="scan path has no segments"):
         build_trajectory(Manipulator.default(), (), MotionSpec())

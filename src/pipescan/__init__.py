@@ -49,11 +49,14 @@ from pipescan.io.config import PlanConfig, config_from_dict, config_from_text, l
 from pipescan.io.export import write_report_json, write_trajectory_csv
 from pipescan.kinematics.manipulator import BRANCHES, DEFAULT_HOME, Design, JointLimits, Manipulator
 from pipescan.kinematics.singularity import SingularityType, classify
-from pipescan.planning.checks import ChecksSpec, Report, Violation
+from pipescan.planning.checks import Report, Violation
+from pipescan.planning.checks_spec import ChecksSpec
+from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.planner import Plan, plan_scan
-from pipescan.planning.scan import Pattern, ScanPath, ScanSpec, build_scan
+from pipescan.planning.scan import ScanPath, build_scan
+from pipescan.planning.scan_spec import Pattern, ScanSpec
 from pipescan.planning.segments import PathSegment, SegmentKind
-from pipescan.planning.trajectory import MotionSpec, Trajectory
+from pipescan.planning.trajectory import Trajectory
 from pipescan.version import __version__
 
 logging.getLogger(__name__).addHandler(logging.NullHandler())

@@ -35,10 +35,10 @@ from pipescan.geometry.welds import (
     LongitudinalWeld,
 )
 from pipescan.kinematics.manipulator import Design, JointLimits, Manipulator
-from pipescan.planning.checks import ChecksSpec
+from pipescan.planning.checks_spec import ChecksSpec
+from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.plan_config import PlanConfig
-from pipescan.planning.scan import Pattern, ScanSpec
-from pipescan.planning.trajectory import MotionSpec
+from pipescan.planning.scan_spec import Pattern, ScanSpec
 
 __all__ = [
     "PlanConfig",

@@ -8,9 +8,9 @@ from typing import Any
 
 from pipescan.geometry.welds import Side, Weld
 from pipescan.kinematics.manipulator import Manipulator
-from pipescan.planning.checks import ChecksSpec
-from pipescan.planning.scan import ScanSpec
-from pipescan.planning.trajectory import MotionSpec
+from pipescan.planning.checks_spec import ChecksSpec
+from pipescan.planning.motion_spec import MotionSpec
+from pipescan.planning.scan_spec import ScanSpec
 
 __all__ = ["PlanConfig"]
 
