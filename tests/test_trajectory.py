@@ -22,8 +22,8 @@ from scipy.integrate import quad
 from pipescan.io.config import config_from_dict
 from pipescan.io.export import CSV_COLUMNS, write_trajectory_csv
 from pipescan.planning.planner import plan_scan
+from pipescan.planning.samples import KIND_CODES
 from pipescan.planning.segments import SegmentKind
-from pipescan.planning.trajectory import KIND_CODES
 
 SPANS = {"circumferential": 0.2, "longitudinal": 0.08, "elbow": 0.2, "branch": 0.2}
 SIDES = {

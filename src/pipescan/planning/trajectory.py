@@ -29,7 +29,7 @@ trajectory" and the orientation rule.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,6 +41,7 @@ from pipescan.geometry.curves import Curve, Line
 from pipescan.kinematics.manipulator import Manipulator
 from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.profile import MotionProfile, joint_move, path_profile
+from pipescan.planning.samples import KIND_CODES, SAMPLE_FIELDS, SampleBlock
 from pipescan.planning.segments import PathSegment, SegmentKind, Surface, WeldCoordinates
 
 __all__ = [
@@ -58,8 +59,6 @@ would need more is refused before it is sampled, naming ``motion.sample_time``."
 
 FloatArray = NDArray[np.float64]
 
-#: The integer code of each segment kind in :attr:`Trajectory.kind` (its position here).
-KIND_CODES: tuple[SegmentKind, ...] = tuple(SegmentKind)
 
 _TWO_PI = 2.0 * np.pi
 # Step of the 5-point stencil for dphi/du and d2phi/du2, relative to the parameter range.
@@ -190,6 +189,13 @@ class Trajectory:
     def segment_kind(self, i: int) -> SegmentKind:
         """Kind of segment ``i``."""
         return self.kinds[i]
+
+    def blocks(self, rows: int = 65536) -> Iterator[SampleBlock]:
+        """The samples as consecutive blocks of at most ``rows`` samples (views, no copies)."""
+        n = len(self)
+        for a in range(0, n, rows):
+            sl = slice(a, min(n, a + rows))
+            yield SampleBlock(a, **{name: getattr(self, name)[sl] for name in SAMPLE_FIELDS})
 
 
 # --------------------------------------------------------------------------------------------
