@@ -8,10 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from pipescan.errors import InputError
 from pipescan.io.config import config_from_dict
 from pipescan.planning.checks import REPORT_SCHEMA, Violation, jsonable
-from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.planner import plan_scan
 from pipescan.planning.segments import SegmentKind
 
@@ -176,23 +174,6 @@ def test_jsonable_converts_nan_numpy_and_enums():
                     "d": (np.int64(2), math.inf), "e": np.bool_(True)})  # fmt: skip
     assert out == {"a": None, "b": [0, 1, 2], "c": "sweep", "d": [2, None], "e": True}
     assert Violation("x", None, None, 1.0, 0.5, "m").to_dict()["segment"] is None
-
-
-@pytest.mark.parametrize(
-    "kwargs, match",
-    [
-        (dict(min_d3=0.0), r"checks\.min_d3 = 0\.0: must be > 0"),
-        (dict(min_rho=-1.0), r"checks\.min_rho = -1\.0: must be > 0"),
-        (dict(tilt_limit_deg=95.0), r"checks\.tilt_limit_deg = 95\.0: must be < 90"),
-        (dict(max_spacing_error=math.nan), r"checks\.max_spacing_error"),
-        (dict(min_d3="wide"), r"checks\.min_d3 = 'wide': must be a number"),
-        (dict(min_rho=None), r"checks\.min_rho = None: must be a number"),
-        (dict(tilt_limit_deg=True), r"checks\.tilt_limit_deg = True: must be a number"),
-    ],
-)
-def test_checks_spec_rejects_bad_thresholds(kwargs, match):
-    with pytest.raises(InputError, match=match):
-        ChecksSpec(**kwargs)
 
 
 @pytest.mark.parametrize(

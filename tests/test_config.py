@@ -43,7 +43,7 @@ def _toml(weld="circumferential", weld_keys="", scan_keys="", extra="", span=0.1
 # (label, config text, regex the one-line message must match)
 CATALOGUE = [
     ("negative spacing", _toml(scan_keys="spacing = -0.01"),
-     r"^pipescan: error: scan\.spacing = -0\.01: must be > 0$"),
+     r"^pipescan: error: scan\.spacing = -0\.01: must be > 0 m$"),
     ("spacing of wrong type", _toml(scan_keys='spacing = "wide"'),
      r"scan\.spacing = 'wide': must be a number"),
     ("bool for a number", _toml(extra="[design]\na1 = true"),
@@ -59,7 +59,7 @@ CATALOGUE = [
     ("r1 = r2", _toml(weld="branch", weld_keys="r1 = 0.35\nr2 = 0.35"), r"weld\.r1: must be < "),
     ("r1 > r2", _toml(weld="branch", weld_keys="r1 = 0.4"), r"weld\.r1: must be < weld\.r2"),
     ("N > d with taylor", _toml(scan_keys='arc_length_method = "taylor"\nresolution = 0.05'),
-     r"scan\.resolution: N = 0\.05 m must not exceed"),
+     r"scan\.resolution = 0\.05: must not exceed the spacing d = 0\.03 m with the taylor"),
     ("zero speed", _toml(extra="[motion]\nspeed = 0"), r"motion\.speed = 0: must be > 0"),
     ("negative speed", _toml(extra="[motion]\nspeed = -0.02"),
      r"motion\.speed = -0\.02: must be > 0"),
@@ -92,7 +92,7 @@ CATALOGUE = [
     ("home outside the limits", _toml(extra="[motion]\nhome = [0.0, 3.14, 0.01, 0.0]"),
      r"motion\.home\[2\] = 0\.01: must lie within the joint limits"),
     ("tilt limit of 120 deg", _toml(extra="[checks]\ntilt_limit_deg = 120.0"),
-     r"checks\.tilt_limit_deg = 120\.0: must be < 90"),
+     r"checks\.tilt_limit_deg = 120\.0: must be > 0 and < 90 deg"),
     ("z_end below z_start", _toml(weld="longitudinal", weld_keys="z_start = -0.3\nz_end = -0.6"),
      r"weld\.z_end"),
     ("infinite value", _toml(scan_keys="offset = inf"), r"scan\.offset = inf: must be a finite"),
@@ -160,7 +160,7 @@ def test_bad_config_in_a_subprocess(tmp_path):
         capture_output=True, text=True, timeout=60,
     )  # fmt: skip
     assert proc.returncode == 2
-    assert proc.stderr.strip() == "pipescan: error: motion.speed = -1.0: must be > 0"
+    assert proc.stderr.strip() == "pipescan: error: motion.speed = -1.0: must be > 0 m/s"
     assert "Traceback" not in proc.stderr
     assert not out.exists()
 
@@ -173,7 +173,7 @@ def test_missing_config_file(tmp_path, capsys):
 
 
 def test_config_error_names_key():
-    with pytest.raises(ConfigError, match=r"^scan\.spacing = -0\.01: must be > 0$") as info:
+    with pytest.raises(ConfigError, match=r"^scan\.spacing = -0\.01: must be > 0 m$") as info:
         config_from_text(_toml(scan_keys="spacing = -0.01"))
     assert info.value.key == "scan.spacing"
 

@@ -227,45 +227,6 @@ def test_single_foot_meander():
 
 
 @pytest.mark.parametrize(
-    ("kwargs", "key", "rule"),
-    [
-        ({"offset": -0.001}, "scan.offset", ">= 0"),
-        ({"offset": float("nan")}, "scan.offset", "finite"),
-        ({"offset": "0.01"}, "scan.offset", "number"),
-        ({"sweep_length": 0.0}, "scan.sweep_length", "> 0"),
-        ({"sweep_length": True}, "scan.sweep_length", "number"),
-        ({"spacing": 0.0}, "scan.spacing", "> 0"),
-        ({"spacing": -1.0}, "scan.spacing", "> 0"),
-        ({"resolution": 0.0}, "scan.resolution", "> 0"),
-        (
-            {"resolution": 0.04, "spacing": 0.03, "method": ArcLengthMethod.TAYLOR},
-            "scan.resolution",
-            "must not exceed",
-        ),
-        ({"span": 0.0}, "scan.span", "> 0"),
-        ({"span": -1.0}, "scan.span", "> 0"),
-        ({"start_angle": float("inf")}, "scan.start_angle", "finite"),
-        ({"pattern": "zigzag"}, "scan.pattern", "one of"),
-        ({"side": "left"}, "scan.side", "one of"),
-        ({"spacing_mode": "odd"}, "scan.spacing_mode", "one of"),
-        ({"method": "simpson"}, "scan.arc_length_method", "one of"),
-    ],
-)
-def test_bad_scan_spec(kwargs, key, rule):
-    with pytest.raises(ConfigError, match=key.replace(".", r"\.") + ".*" + rule) as info:
-        ScanSpec(**kwargs)
-    assert info.value.key == key
-
-
-def test_scan_spec_accepts_config_words():
-    spec = ScanSpec(pattern="simple", side="run", spacing_mode="even", method="taylor")
-    assert spec.pattern is Pattern.SIMPLE and spec.side is Side.RUN
-    assert spec.spacing_mode is SpacingMode.EVEN and spec.method is ArcLengthMethod.TAYLOR
-    # N > d is fine when the method does not use N.
-    ScanSpec(resolution=0.05, spacing=0.03)
-
-
-@pytest.mark.parametrize(
     ("weld", "kwargs", "key", "rule"),
     [
         (BranchWeld(), {"side": Side.ABOVE}, "scan.side", "valid sides: 'run', 'branch'"),

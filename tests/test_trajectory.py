@@ -310,25 +310,6 @@ def test_orientation_rule_on_a_cylinder_points_radially_inward():
     np.testing.assert_allclose(np.abs(phi), np.pi, atol=1e-12)
 
 
-@pytest.mark.parametrize(
-    "kwargs, exc, match",
-    [
-        (dict(sample_time=0.0), "InputError", r"motion\.sample_time = 0\.0: must be a number > 0"),
-        (dict(sample_time=float("nan")), "InputError", r"motion\.sample_time"),
-        (dict(home=(0.0, 1.0, 0.3)), "InputError", r"motion\.home = .*must be 4 finite"),
-        (dict(standoff=-0.01), "InputError", r"scan\.standoff = -0\.01: must be a number > 0"),
-        (dict(speed=0.0), "LimitError", r"motion\.speed = 0\.0: must be a finite number > 0"),
-        (dict(jerk=-1.0), "LimitError", r"motion\.jerk = -1\.0"),
-    ],
-)
-def test_motion_spec_rejects_bad_values(kwargs, exc, match):
-    from pipescan import errors
-    from pipescan.planning.motion_spec import MotionSpec
-
-    with pytest.raises(getattr(errors, exc), match=match):
-        MotionSpec(**kwargs)
-
-
 def test_build_trajectory_needs_segments():
     from pipescan.errors import InputError
     from pipescan.kinematics.manipulator import Manipulator

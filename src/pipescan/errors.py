@@ -24,7 +24,21 @@ __all__ = [
     "UnreachableError",
     "SingularityError",
     "LimitError",
+    "short_repr",
 ]
+
+
+class _NoValue:
+    """The type of the marker for "no value given" (``None`` is a value)."""
+
+    def __repr__(self) -> str:
+        return "<no value>"
+
+    def __reduce__(self) -> str:
+        return "_NO_VALUE"  # unpickles as the one marker
+
+
+_NO_VALUE = _NoValue()
 
 
 class PipescanError(Exception):
@@ -66,6 +80,11 @@ class ParameterError(InputError):
         self.index = index
         super().__init__(f"{self.name(owner)} = {short_repr(value)}: {rule}")
 
+    def __reduce__(self) -> tuple[type, tuple[object, ...]]:
+        # rebuilt from the fields (an exception pickles its args by default), so that the
+        # error crosses a process boundary intact
+        return (type(self), (self.owner, self.parameter, self.value, self.rule, self.index))
+
     def name(self, prefix: str) -> str:
         """``prefix.parameter[index]``: the parameter's name under ``prefix``."""
         where = f"{prefix}.{self.parameter}" if prefix else self.parameter
@@ -86,17 +105,52 @@ def short_repr(value: object, limit: int = 60) -> str:
 class ConfigError(InputError):
     """A configuration key is missing, unknown, of the wrong type or breaks a rule.
 
+    The message is one line: ``key[index] = value: rule`` when a value is given, else
+    ``key: message`` (or the message alone without a key).
+
     Parameters
     ----------
     key : str
-        Dotted name of the offending key, for example ``"scan.spacing"``.
+        Dotted name of the offending key, for example ``"scan.spacing"`` (``""`` for an error
+        of the whole file, such as invalid TOML).
     message : str
-        What is wrong, including the value and the rule.
+        What is wrong: the rule the value breaks, or the whole reason.
+    value : object, optional
+        The offending value (shown shortened).
+    index : int, optional
+        The element of a list key (a joint's index).
+
+    Examples
+    --------
+    >>> str(ConfigError("scan.spacing", "must be > 0 m", value=-0.01))
+    'scan.spacing = -0.01: must be > 0 m'
+    >>> str(ConfigError("limits.jerk", "must be > 0", value=-3, index=1))
+    'limits.jerk[1] = -3: must be > 0'
     """
 
-    def __init__(self, key: str, message: str) -> None:
+    def __init__(
+        self, key: str, message: str, *, value: object = _NO_VALUE, index: int | None = None
+    ) -> None:
         self.key = key
-        super().__init__(f"{key}: {message}" if key else message)
+        self.rule = message
+        self.value = value
+        self.index = index
+        where = key if index is None else f"{key}[{index}]"
+        if value is not _NO_VALUE:
+            text = f"{where} = {short_repr(value)}: {message}"
+        else:
+            text = f"{where}: {message}" if where else message
+        super().__init__(text)
+
+    def __reduce__(self) -> tuple[object, tuple[object, ...]]:
+        return (_config_error, (type(self), self.key, self.rule, self.value, self.index))
+
+
+def _config_error(
+    cls: type[ConfigError], key: str, rule: str, value: object, index: int | None
+) -> ConfigError:
+    """Rebuild a pickled :class:`ConfigError` from its fields."""
+    return cls(key, rule, value=value, index=index)
 
 
 class UnreachableError(PipescanError):

@@ -26,7 +26,16 @@ from typing import TypeVar
 
 from pipescan.errors import ParameterError
 
-__all__ = ["check_number", "check_numbers", "check_choice", "check_integer", "set_number"]
+__all__ = [
+    "check_number",
+    "check_numbers",
+    "check_choice",
+    "check_integer",
+    "choice_rule",
+    "set_number",
+    "set_numbers",
+    "set_choice",
+]
 
 E = TypeVar("E", bound=enum.Enum)
 
@@ -144,15 +153,27 @@ def check_integer(
     return out
 
 
+def choice_rule(choices: Iterable[object]) -> str:
+    """The rule of a choice: ``"must be one of 'a', 'b' or 'c'"``.
+
+    >>> choice_rule(["simple", "meander"])
+    "must be one of 'simple' or 'meander'"
+    """
+    words = [repr(c) for c in choices]
+    if len(words) <= 1:
+        return f"must be {''.join(words) or 'one of no choices'}"
+    return f"must be one of {', '.join(words[:-1])} or {words[-1]}"
+
+
 def check_choice(owner: str, name: str, value: object, choices: type[E]) -> E:
     """``value`` as a member of the enum ``choices`` (given as the member or its value)."""
     if isinstance(value, choices):
         return value
     try:
         return choices(value)
-    except ValueError:
-        valid = ", ".join(repr(m.value) for m in choices)
-        raise ParameterError(owner, name, value, f"must be one of {valid}") from None
+    except (ValueError, TypeError):
+        rule = choice_rule(m.value for m in choices)
+        raise ParameterError(owner, name, value, rule) from None
 
 
 def set_number(obj: object, name: str, **rules: object) -> float:
@@ -162,5 +183,22 @@ def set_number(obj: object, name: str, **rules: object) -> float:
     ``rules`` are those of :func:`check_number`.
     """
     value = check_number(type(obj).__name__, name, getattr(obj, name), **rules)  # type: ignore[arg-type]
+    object.__setattr__(obj, name, value)
+    return value
+
+
+def set_numbers(obj: object, name: str, length: int, **rules: object) -> tuple[float, ...]:
+    """Check the vector field ``name`` of a frozen dataclass ``obj``; store a tuple of floats.
+
+    The counterpart of :func:`set_number` for :func:`check_numbers` (``rules`` are its own).
+    """
+    value = check_numbers(type(obj).__name__, name, getattr(obj, name), length, **rules)  # type: ignore[arg-type]
+    object.__setattr__(obj, name, value)
+    return value
+
+
+def set_choice(obj: object, name: str, choices: type[E]) -> E:
+    """Check the choice field ``name`` of a frozen dataclass ``obj``; store the enum member."""
+    value = check_choice(type(obj).__name__, name, getattr(obj, name), choices)
     object.__setattr__(obj, name, value)
     return value

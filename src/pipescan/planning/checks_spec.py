@@ -2,35 +2,33 @@
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
-import numpy as np
-
-from pipescan.errors import InputError
+from pipescan.validation import set_number
 
 __all__ = ["ChecksSpec"]
 
 
 @dataclass(frozen=True)
 class ChecksSpec:
-    """The thresholds a plan is held to (the config's ``[checks]`` table).
+    """The thresholds a plan is held to.
 
     Parameters
     ----------
     min_d3 : float
-        Smallest allowed ``|d3|`` [m] (distance to the type-2 singularity in joint space).
+        Smallest allowed ``|d3|`` [m] (distance to the type-2 singularity in joint space), > 0.
     min_rho : float
-        Smallest allowed ``|rho|`` [m] (distance to the type-1 singularity in joint space).
+        Smallest allowed ``|rho|`` [m] (distance to the type-1 singularity in joint space), > 0.
     tilt_limit_deg : float
         Largest allowed probe tilt [deg], in ``(0, 90)``: the range of the probe holder.
     max_spacing_error : float
-        Largest allowed ``e_abs``, the worst deviation of a sweep gap from ``d`` [m].
+        Largest allowed ``e_abs``, the worst deviation of a sweep gap from ``d`` [m], > 0.
 
     Raises
     ------
-    InputError
-        A threshold out of its range (naming ``checks.<key>``).
+    ParameterError
+        A threshold out of its range (owner ``"ChecksSpec"``, the field's name), for example
+        ``ChecksSpec.tilt_limit_deg = 120: must be > 0 and < 90 deg``.
     """
 
     min_d3: float = 0.05
@@ -39,13 +37,7 @@ class ChecksSpec:
     max_spacing_error: float = 0.001
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            raw = getattr(self, f.name)
-            if isinstance(raw, bool) or not isinstance(raw, (int, float, np.floating)):
-                raise InputError(f"checks.{f.name} = {raw!r}: must be a number")
-            v = float(raw)
-            if not (math.isfinite(v) and v > 0.0):
-                raise InputError(f"checks.{f.name} = {getattr(self, f.name)!r}: must be > 0")
-            object.__setattr__(self, f.name, v)
-        if not self.tilt_limit_deg < 90.0:
-            raise InputError(f"checks.tilt_limit_deg = {self.tilt_limit_deg!r}: must be < 90")
+        set_number(self, "min_d3", gt=0.0, unit="m")
+        set_number(self, "min_rho", gt=0.0, unit="m")
+        set_number(self, "tilt_limit_deg", gt=0.0, lt=90.0, unit="deg")
+        set_number(self, "max_spacing_error", gt=0.0, unit="m")

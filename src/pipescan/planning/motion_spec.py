@@ -4,10 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
-from pipescan.errors import InputError
-from pipescan.planning.profile import check_limit
+from pipescan.kinematics import DEFAULT_HOME
+from pipescan.validation import set_number, set_numbers
 
 __all__ = ["MotionSpec"]
 
@@ -19,49 +17,40 @@ class MotionSpec:
     Parameters
     ----------
     speed : float
-        Limit on the transducer speed along a path segment [m/s] (the cruise speed of a sweep).
+        Limit on the transducer speed along a path segment [m/s] (the cruise speed of a sweep),
+        > 0.
     acceleration : float
-        Limit on the path acceleration ``|d2s/dt2|`` [m/s^2].
+        Limit on the path acceleration ``|d2s/dt2|`` [m/s^2], > 0.
     jerk : float
-        Limit on the path jerk ``|d3s/dt3|`` [m/s^3].
+        Limit on the path jerk ``|d3s/dt3|`` [m/s^3], > 0.
     sample_time : float
-        ``T_S``, the step of the global time grid [s].
+        ``T_S``, the step of the global time grid [s], > 0.
     home : sequence of 4 float
-        Joint configuration the scan starts from and returns to [rad, rad, m, rad].
+        Joint configuration the scan starts from and returns to [rad, rad, m, rad]; by default
+        :data:`pipescan.kinematics.DEFAULT_HOME`. That it lies within the joint limits is
+        checked where both are known (:class:`~pipescan.planning.plan_config.PlanConfig`).
     standoff : float
-        Distance of the stand-off pose from the surface along the normal [m] (the config's
-        ``scan.standoff``); the touch-down and lift-off lines have this length.
+        Distance of the stand-off pose from the surface along the normal [m], > 0; the
+        touch-down and lift-off lines have this length.
 
     Raises
     ------
-    LimitError
-        A path limit that is not finite and > 0.
-    InputError
-        A bad ``sample_time``, ``home`` or ``standoff``.
+    ParameterError
+        A field that breaks its rule (owner ``"MotionSpec"``, the field's name), for example
+        ``MotionSpec.speed = 0: must be > 0 m/s``.
     """
 
     speed: float = 0.03
     acceleration: float = 0.2
     jerk: float = 1.5
     sample_time: float = 0.004
-    home: tuple[float, float, float, float] = (0.0, float(np.pi) - 0.2, 0.30, 0.2)
+    home: tuple[float, float, float, float] = DEFAULT_HOME
     standoff: float = 0.02
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "speed", float(check_limit("motion.speed", self.speed)))
-        object.__setattr__(
-            self, "acceleration", float(check_limit("motion.acceleration", self.acceleration))
-        )
-        object.__setattr__(self, "jerk", float(check_limit("motion.jerk", self.jerk)))
-        ts = float(self.sample_time)
-        if not (np.isfinite(ts) and ts > 0.0):
-            raise InputError(f"motion.sample_time = {self.sample_time!r}: must be a number > 0")
-        object.__setattr__(self, "sample_time", ts)
-        home = np.asarray(self.home, dtype=float)
-        if home.shape != (4,) or not np.all(np.isfinite(home)):
-            raise InputError(f"motion.home = {self.home!r}: must be 4 finite joint values")
-        object.__setattr__(self, "home", tuple(float(h) for h in home))
-        so = float(self.standoff)
-        if not (np.isfinite(so) and so > 0.0):
-            raise InputError(f"scan.standoff = {self.standoff!r}: must be a number > 0")
-        object.__setattr__(self, "standoff", so)
+        set_number(self, "speed", gt=0.0, unit="m/s")
+        set_number(self, "acceleration", gt=0.0, unit="m/s^2")
+        set_number(self, "jerk", gt=0.0, unit="m/s^3")
+        set_number(self, "sample_time", gt=0.0, unit="s")
+        set_numbers(self, "home", 4, what="joint values")
+        set_number(self, "standoff", gt=0.0, unit="m")

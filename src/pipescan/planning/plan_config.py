@@ -4,15 +4,18 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
 
+from pipescan.errors import ParameterError
 from pipescan.geometry.welds import Side, Weld
-from pipescan.kinematics.manipulator import Manipulator
+from pipescan.kinematics import Manipulator
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.scan_spec import ScanSpec
 
-__all__ = ["PlanConfig"]
+__all__ = ["PlanConfig", "TableValue"]
+
+TableValue = float | str | list[float] | None
+"""A value of the inputs-as-used tables: a number, a word, a joint list, or nothing."""
 
 
 @dataclass(frozen=True)
@@ -26,15 +29,21 @@ class PlanConfig:
     weld : Weld
         The weld to scan.
     side : Side
-        The side of the weld scanned (``scan.side``, or the weld's first side).
+        The side of the weld scanned (the scan's side, or the weld's first side).
     scan : ScanSpec
     motion : MotionSpec
-        Path limits, sample time, home and ``scan.standoff``.
+        Path limits, sample time, home and stand-off.
     checks : ChecksSpec
-    tables : dict
-        Every key of every table as used (defaults filled in), for the report.
+    tables : mapping of str to mapping
+        The inputs as used, for the report: every parameter by table and key, defaults filled
+        in (``design, limits, weld, scan, motion, checks``).
     source : str
         Where the config came from (a path, or ``"<built-in default>"``).
+
+    Raises
+    ------
+    ParameterError
+        ``MotionSpec.home[j]`` outside joint ``j``'s position limits.
     """
 
     manipulator: Manipulator
@@ -43,5 +52,18 @@ class PlanConfig:
     scan: ScanSpec
     motion: MotionSpec
     checks: ChecksSpec
-    tables: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    tables: Mapping[str, Mapping[str, TableValue]] = field(default_factory=dict)
     source: str = "<config>"
+
+    def __post_init__(self) -> None:
+        limits = self.manipulator.limits
+        bounds = zip(limits.position_min, limits.position_max, self.motion.home, strict=True)
+        for j, (lo, hi, h) in enumerate(bounds):
+            if not lo <= h <= hi:
+                raise ParameterError(
+                    "MotionSpec",
+                    "home",
+                    h,
+                    f"must lie within the joint limits [{lo:.12g}, {hi:.12g}]",
+                    index=j,
+                )

@@ -5,33 +5,26 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
-from pipescan.errors import ConfigError
+from pipescan.errors import ParameterError
 from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
-from pipescan.geometry.welds import Side, _check_finite
+from pipescan.geometry.welds import Side
+from pipescan.validation import set_choice, set_number
 
 __all__ = ["Pattern", "ScanSpec"]
 
 
 class Pattern(enum.Enum):
-    """Scan pattern (the config's ``scan.pattern`` words)."""
+    """Scan pattern."""
 
     SIMPLE = "simple"
+    """One path along the weld at the offset ``c`` (a phased-array probe)."""
     MEANDER = "meander"
-
-
-def _enum(key: str, cls: type[enum.Enum], value: object) -> enum.Enum:
-    if isinstance(value, cls):
-        return value
-    try:
-        return cls(value)
-    except ValueError:
-        valid = ", ".join(repr(m.value) for m in cls)
-        raise ConfigError(key, f"must be one of {valid}, got {value!r}") from None
+    """Sweeps away from the weld and back, joined by index moves (a single-element probe)."""
 
 
 @dataclass(frozen=True)
 class ScanSpec:
-    """What to scan: pattern, side, offsets and spacing of a scan (the config's ``[scan]``).
+    """What to scan: pattern, side, offsets and spacing of a scan.
 
     Parameters
     ----------
@@ -62,14 +55,15 @@ class ScanSpec:
 
     Raises
     ------
-    ConfigError
-        Naming the ``scan.*`` key, the value and the rule.
+    ParameterError
+        A field that breaks its rule (owner ``"ScanSpec"``, the field's name), for example
+        ``ScanSpec.spacing = -0.01: must be > 0 m``.
     """
 
     pattern: Pattern = Pattern.MEANDER
     side: Side | None = None
     offset: float = 0.01
-    sweep_length: float = 0.05
+    sweep_length: float = 0.10
     spacing: float = 0.03
     resolution: float = 0.006
     start_angle: float | None = None
@@ -78,37 +72,23 @@ class ScanSpec:
     method: ArcLengthMethod = ArcLengthMethod.EXACT
 
     def __post_init__(self) -> None:
-        set_ = object.__setattr__
-        set_(self, "pattern", _enum("scan.pattern", Pattern, self.pattern))
+        set_choice(self, "pattern", Pattern)
         if self.side is not None:
-            set_(self, "side", _enum("scan.side", Side, self.side))
-        set_(self, "spacing_mode", _enum("scan.spacing_mode", SpacingMode, self.spacing_mode))
-        set_(self, "method", _enum("scan.arc_length_method", ArcLengthMethod, self.method))
-        c = _check_finite("scan.offset", self.offset)
-        if c < 0.0:
-            raise ConfigError("scan.offset", f"must be >= 0 m, got {c!r}")
-        length = _check_finite("scan.sweep_length", self.sweep_length)
-        if length <= 0.0:
-            raise ConfigError("scan.sweep_length", f"must be > 0 m, got {length!r}")
-        d = _check_finite("scan.spacing", self.spacing)
-        if d <= 0.0:
-            raise ConfigError("scan.spacing", f"must be > 0 m, got {d!r}")
-        n = _check_finite("scan.resolution", self.resolution)
-        if n <= 0.0:
-            raise ConfigError("scan.resolution", f"must be > 0 m, got {n!r}")
-        if self.method is ArcLengthMethod.TAYLOR and n > d:
-            raise ConfigError(
-                "scan.resolution",
-                f"N = {n!r} m must not exceed scan.spacing d = {d!r} m with the taylor method",
+            set_choice(self, "side", Side)
+        set_choice(self, "spacing_mode", SpacingMode)
+        method = set_choice(self, "method", ArcLengthMethod)
+        set_number(self, "offset", ge=0.0, unit="m")
+        set_number(self, "sweep_length", gt=0.0, unit="m")
+        d = set_number(self, "spacing", gt=0.0, unit="m")
+        n = set_number(self, "resolution", gt=0.0, unit="m")
+        if method is ArcLengthMethod.TAYLOR and n > d:
+            raise ParameterError(
+                "ScanSpec",
+                "resolution",
+                self.resolution,
+                f"must not exceed the spacing d = {d:.12g} m with the taylor method",
             )
-        set_(self, "offset", c)
-        set_(self, "sweep_length", length)
-        set_(self, "spacing", d)
-        set_(self, "resolution", n)
         if self.start_angle is not None:
-            set_(self, "start_angle", _check_finite("scan.start_angle", self.start_angle))
+            set_number(self, "start_angle")
         if self.span is not None:
-            span = _check_finite("scan.span", self.span)
-            if span <= 0.0:
-                raise ConfigError("scan.span", f"must be > 0, got {span!r}")
-            set_(self, "span", span)
+            set_number(self, "span", gt=0.0)

@@ -1,0 +1,184 @@
+"""From the parsed file to the domain objects: check each table's shape, build, report as used.
+
+The file is checked against the key table of :mod:`~pipescan.io.config.keys` (known tables and
+keys, values of the right shape); each key's value goes to its domain object's field, and a key
+the file leaves out is not passed at all, so the dataclass's own default applies. The domain
+objects check their rules; their :class:`~pipescan.errors.ParameterError` comes back as the
+:class:`~pipescan.errors.ConfigError` naming the key.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import enum
+from collections.abc import Iterator, Mapping, Sequence
+
+from pipescan.errors import ConfigError, ParameterError, short_repr
+from pipescan.geometry.welds import WELD_TYPES, Side, Weld
+from pipescan.kinematics import Design, JointLimits, Manipulator
+from pipescan.planning.checks_spec import ChecksSpec
+from pipescan.planning.motion_spec import MotionSpec
+from pipescan.planning.plan_config import PlanConfig, TableValue
+from pipescan.planning.scan_spec import ScanSpec
+from pipescan.validation import choice_rule
+
+from .keys import KEYS, TABLES, Key, as_config_error, weld_keys
+
+__all__ = ["config_from_dict", "tables_as_used"]
+
+Arguments = dict[str, object]
+
+
+@contextlib.contextmanager
+def _named_by_key() -> Iterator[None]:
+    """Re-raise a domain object's ParameterError as the ConfigError naming the file key."""
+    try:
+        yield
+    except ParameterError as exc:
+        raise as_config_error(exc) from None
+
+
+def _read_table(table: str, keys: Sequence[Key], data: object) -> dict[Key, object]:
+    """The given keys of one table, each value checked for its key's shape."""
+    if not isinstance(data, Mapping):
+        raise ConfigError(table, "must be a table", value=data)
+    by_name = {k.name: k for k in keys}
+    valid = [k.name for k in keys]
+    if table == "weld":
+        valid.insert(0, "type")
+    out: dict[Key, object] = {}
+    for name, value in data.items():
+        if table == "weld" and name == "type":
+            continue
+        key = by_name.get(name)
+        if key is None:
+            raise ConfigError(f"{table}.{name}", f"unknown key (valid: {', '.join(valid)})")
+        out[key] = key.check(value)
+    for key in keys:
+        if key.required and key not in out:
+            raise ConfigError(key.dotted, "missing (required)")
+    return out
+
+
+def _weld_class(data: object) -> type:
+    """The weld class that ``weld.type`` names (from the registry)."""
+    names = tuple(WELD_TYPES)
+    missing = f"missing (required; {choice_rule(names).removeprefix('must be ')})"
+    if data is None:
+        raise ConfigError("weld.type", missing)
+    if not isinstance(data, Mapping):
+        raise ConfigError("weld", "must be a table", value=data)
+    if "type" not in data:
+        raise ConfigError("weld.type", missing)
+    word = data["type"]
+    if not isinstance(word, str) or word not in WELD_TYPES:
+        raise ConfigError("weld.type", choice_rule(names), value=word)
+    return WELD_TYPES[word]
+
+
+def _arguments(values: Mapping[Key, object]) -> dict[type, Arguments]:
+    """The checked values as keyword arguments, by the domain class that takes them."""
+    out: dict[type, Arguments] = {}
+    for key, value in values.items():
+        out.setdefault(key.owner, {})[key.parameter] = value
+    return out
+
+
+def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") -> PlanConfig:
+    """Validate a config given as nested dicts (the parsed TOML) and build its domain objects.
+
+    Parameters
+    ----------
+    data : mapping
+        Table name -> (key -> value), as :func:`tomllib.loads` returns it. Only
+        ``weld.type`` is required; a key left out takes the domain object's default.
+    source : str
+        Where the config came from (kept on the result).
+
+    Returns
+    -------
+    PlanConfig
+
+    Raises
+    ------
+    ConfigError
+        One line naming the first bad key, its value and the rule.
+    """
+    if not isinstance(data, Mapping):
+        raise ConfigError("", f"the config must be a table of tables, got {short_repr(data)}")
+    for name in data:
+        if name not in TABLES:
+            raise ConfigError(str(name), f"unknown key (valid: {', '.join(TABLES)})")
+    weld_class = _weld_class(data.get("weld"))
+    values: dict[Key, object] = {}
+    for table in TABLES:
+        keys = weld_keys(weld_class) if table == "weld" else KEYS[table]
+        values.update(_read_table(table, keys, data.get(table, {})))
+    args = _arguments(values)
+    scan_args = args.get(ScanSpec, {})
+    word = scan_args.pop("side", None)
+    with _named_by_key():
+        design = Design(**args.get(Design, {}))  # type: ignore[arg-type]
+        limits = JointLimits(**args.get(JointLimits, {}))  # type: ignore[arg-type]
+        manipulator = Manipulator(design, limits)
+        weld: Weld = weld_class(**args.get(weld_class, {}))
+        side = weld.check_side(weld.sides[0] if word is None else word)  # type: ignore[arg-type]
+        scan = ScanSpec(side=side, **scan_args)  # type: ignore[arg-type]
+        motion = MotionSpec(**args.get(MotionSpec, {}))  # type: ignore[arg-type]
+        checks = ChecksSpec(**args.get(ChecksSpec, {}))  # type: ignore[arg-type]
+        tables = tables_as_used(weld, side, {Design: design, JointLimits: limits, ScanSpec: scan,
+                                             MotionSpec: motion, ChecksSpec: checks})  # fmt: skip
+        return PlanConfig(
+            manipulator=manipulator,
+            weld=weld,
+            side=side,
+            scan=scan,
+            motion=motion,
+            checks=checks,
+            tables=tables,
+            source=source,
+        )
+
+
+def _as_used(value: object) -> TableValue:
+    """A field's value as the report gives it: a word for a choice, a list for a vector."""
+    if isinstance(value, enum.Enum):
+        return str(value.value)
+    if isinstance(value, tuple | list):
+        return [float(v) for v in value]
+    if value is None or isinstance(value, str):
+        return value
+    return float(value)  # type: ignore[arg-type]
+
+
+def tables_as_used(
+    weld: Weld, side: Side, objects: Mapping[type, object]
+) -> dict[str, dict[str, TableValue]]:
+    """The inputs as used, keyed as in the file: every key of every table, defaults filled in.
+
+    ``scan.side``, ``scan.start_angle`` and ``scan.span`` are the values the scan takes (the
+    weld's first side, its default start, the largest span) where the file leaves them out.
+
+    Parameters
+    ----------
+    weld : Weld
+    side : Side
+    objects : mapping of type to object
+        The domain object of each class of the key table (``Design: design, ...``).
+    """
+    out: dict[str, dict[str, TableValue]] = {}
+    for table in TABLES:
+        if table == "weld":
+            out["weld"] = {"type": weld.weld_type}
+            for key in weld_keys(type(weld)):
+                out["weld"][key.name] = _as_used(getattr(weld, key.parameter))
+            continue
+        out[table] = {k.name: _as_used(getattr(objects[k.owner], k.parameter)) for k in KEYS[table]}
+    scan = out["scan"]
+    scan["side"] = side.value
+    start = scan["start_angle"]
+    if start is None:
+        start = scan["start_angle"] = float(weld.default_start)
+    if scan["span"] is None:
+        scan["span"] = float(weld.max_span(float(start)))  # type: ignore[arg-type]
+    return out

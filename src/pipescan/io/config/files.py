@@ -1,0 +1,97 @@
+"""Config text and files: TOML parsing, the built-in default and the example configs."""
+
+from __future__ import annotations
+
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+from pipescan.errors import ConfigError
+from pipescan.geometry.welds import WELD_TYPES
+from pipescan.planning.plan_config import PlanConfig
+from pipescan.planning.scan_spec import Pattern
+from pipescan.validation import choice_rule
+
+from .build import config_from_dict
+
+__all__ = ["config_from_text", "load_config", "example_config"]
+
+
+def config_from_text(text: str, *, source: str = "<config>") -> PlanConfig:
+    """Parse and validate TOML text.
+
+    Raises
+    ------
+    ConfigError
+        Not valid TOML (with the line), or a bad key.
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError("", f"{source}: not valid TOML: {exc}") from None
+    return config_from_dict(data, source=source)
+
+
+def _data_text(name: str) -> str:
+    return resources.files("pipescan").joinpath("data", name).read_text(encoding="utf-8")
+
+
+def load_config(path: str | Path | None = None) -> PlanConfig:
+    """Load a plan configuration from a TOML file, or the built-in default.
+
+    Parameters
+    ----------
+    path : path-like or None
+        The TOML file; None for the built-in default (the paper's branch weld, meandering
+        scan on the run pipe).
+
+    Returns
+    -------
+    PlanConfig
+
+    Raises
+    ------
+    ConfigError
+        The file cannot be read, is not TOML, or has a bad key (one line naming it).
+    """
+    if path is None:
+        return config_from_text(_data_text("default.toml"), source="<built-in default>")
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8-sig")  # a leading BOM (Windows editors) is no error
+    except OSError as exc:
+        raise ConfigError("", f"{p}: cannot read the config: {exc.strerror or exc}") from None
+    except UnicodeDecodeError:
+        raise ConfigError("", f"{p}: not a UTF-8 text file") from None
+    return config_from_text(text, source=str(p))
+
+
+def example_config(weld_type: str, pattern: str = "meander") -> str:
+    """A commented, working example config for a weld type and scan pattern (TOML text).
+
+    Parameters
+    ----------
+    weld_type : str
+        A registered ``weld.type`` word (``"circumferential"``, ``"longitudinal"``,
+        ``"elbow"``, ``"branch"``, ...); the example is the package's ``data/<word>.toml``.
+    pattern : {"simple", "meander"}
+
+    Raises
+    ------
+    ConfigError
+        An unknown weld type or pattern, or a weld type without an example file.
+    """
+    if weld_type not in WELD_TYPES:
+        raise ConfigError("weld.type", choice_rule(WELD_TYPES), value=weld_type)
+    patterns = [p.value for p in Pattern]
+    if pattern not in patterns:
+        raise ConfigError("scan.pattern", choice_rule(patterns), value=pattern)
+    try:
+        text = _data_text(f"{weld_type}.toml")
+    except FileNotFoundError:
+        raise ConfigError("weld.type", "has no example config", value=weld_type) from None
+    marker = 'pattern = "meander"'
+    if marker not in text:  # pragma: no cover - guards the shipped files
+        raise ConfigError("scan.pattern", f"example {weld_type}.toml has no '{marker}' line")
+    # padded to the marker's width, so the line's comment stays in its column
+    return text.replace(marker, f'pattern = "{pattern}"'.ljust(len(marker)), 1)

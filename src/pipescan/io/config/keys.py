@@ -1,0 +1,292 @@
+"""The one table of the config file: every key, the parameter it sets, its shape and default.
+
+Each key of a table is a :class:`Key`: the file's name for it (``scan.arc_length_method``), the
+domain class and field it sets (``ScanSpec.method``), and the shape of value the file must give
+(a number, a list of 4 numbers, a word from a set of choices, a word). The defaults are not
+written here: :attr:`Key.default` reads them from the domain dataclass's field, so the model
+holds the one set of defaults.
+
+The same table maps back: :func:`key_of` turns the ``(owner, parameter)`` of a
+:class:`~pipescan.errors.ParameterError` into the file key, and :func:`as_config_error` turns
+the error into the one-line :class:`~pipescan.errors.ConfigError` naming the key, the value and
+the rule, for example ``scan.sweep_length = 100: must be > 0 m``.
+
+The weld's keys are not listed: they are the init fields of the weld class that
+:data:`pipescan.geometry.welds.WELD_TYPES` registers under the ``weld.type`` word
+(:func:`weld_keys`), so a registered weld type needs no edit here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+import numbers
+from collections.abc import Mapping
+from dataclasses import MISSING, dataclass
+
+from pipescan.errors import ConfigError, ParameterError
+from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
+from pipescan.geometry.welds import WELD_TYPES
+from pipescan.kinematics import Design, JointLimits
+from pipescan.planning.checks_spec import ChecksSpec
+from pipescan.planning.motion_spec import MotionSpec
+from pipescan.planning.scan_spec import Pattern, ScanSpec
+from pipescan.validation import choice_rule
+
+__all__ = [
+    "Shape",
+    "Key",
+    "TABLES",
+    "KEYS",
+    "weld_keys",
+    "weld_type_names",
+    "key_of",
+    "as_config_error",
+]
+
+#: The tables of a config file, in order.
+TABLES: tuple[str, ...] = ("design", "limits", "weld", "scan", "motion", "checks")
+
+
+class Shape(enum.Enum):
+    """The shape of value a key takes in the file."""
+
+    NUMBER = "number"
+    """A finite real number: an int or a float, not a bool."""
+    NUMBERS = "numbers"
+    """A list of :attr:`Key.length` numbers (one per joint)."""
+    CHOICE = "choice"
+    """A word from the values of the enum :attr:`Key.choices`; passed on as the member."""
+    WORD = "word"
+    """A string, checked by the domain object that takes it."""
+
+
+@dataclass(frozen=True)
+class Key:
+    """One key of the config file and the parameter of the domain object it sets.
+
+    Attributes
+    ----------
+    table, name : str
+        The file's name, ``table.name`` (``"scan"``, ``"arc_length_method"``).
+    owner : type
+        The dataclass that takes the value (``ScanSpec``).
+    parameter : str
+        Its field (``"method"``); the default is this field's.
+    shape : Shape
+    length : int
+        The number of values of a ``NUMBERS`` key.
+    choices : enum type or None
+        The choices of a ``CHOICE`` key.
+    optional : bool
+        The key may be left out with ``None`` as its default (no value in the file).
+    """
+
+    table: str
+    name: str
+    owner: type
+    parameter: str
+    shape: Shape = Shape.NUMBER
+    length: int = 0
+    choices: type[enum.Enum] | None = None
+    optional: bool = False
+
+    @property
+    def dotted(self) -> str:
+        """``table.name``, the key as the file spells it."""
+        return f"{self.table}.{self.name}"
+
+    @property
+    def field(self) -> dataclasses.Field[object]:
+        """The dataclass field of ``owner`` the key sets."""
+        for f in dataclasses.fields(self.owner):
+            if f.name == self.parameter:
+                return f
+        raise LookupError(f"{self.owner.__name__} has no field {self.parameter!r}")
+
+    @property
+    def required(self) -> bool:
+        """True if the field has no default (the file must give the key)."""
+        f = self.field
+        return f.default is MISSING and f.default_factory is MISSING
+
+    @property
+    def default(self) -> object:
+        """The field's default (``MISSING`` if it has none)."""
+        f = self.field
+        if f.default_factory is not MISSING:
+            return f.default_factory()
+        return f.default
+
+    def check(self, value: object) -> object:
+        """The file's ``value`` if it has the key's shape (a choice as its enum member).
+
+        Raises
+        ------
+        ConfigError
+            ``key = value: rule`` (``key[i] = ...`` for an element of a list).
+        """
+        if value is None and self.optional:
+            return None
+        if self.shape is Shape.NUMBER:
+            return _number(self.dotted, value)
+        if self.shape is Shape.NUMBERS:
+            return _numbers(self.dotted, value, self.length)
+        if self.shape is Shape.CHOICE and self.choices is not None:
+            return _choice(self.dotted, value, self.choices)
+        if not isinstance(value, str):
+            raise ConfigError(self.dotted, "must be a string", value=value)
+        return value
+
+
+def _number(key: str, value: object, index: int | None = None) -> object:
+    """``value`` unchanged if it is a finite real number (an int or a float, not a bool)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ConfigError(key, "must be a number", value=value, index=index)
+    try:
+        finite = math.isfinite(value)
+    except OverflowError:  # an int too large for a float
+        finite = False
+    if not finite:
+        raise ConfigError(key, "must be a finite number", value=value, index=index)
+    return value
+
+
+def _numbers(key: str, value: object, length: int) -> list[object]:
+    if not isinstance(value, list | tuple):
+        raise ConfigError(key, f"must be a list of {length} numbers, one per joint", value=value)
+    if len(value) != length:
+        rule = f"must have {length} values, one per joint (got {len(value)})"
+        raise ConfigError(key, rule, value=value)
+    return [_number(key, v, i) for i, v in enumerate(value)]
+
+
+def _choice(key: str, value: object, choices: type[enum.Enum]) -> enum.Enum:
+    for member in choices:
+        if isinstance(value, str) and value == member.value:
+            return member
+    raise ConfigError(key, choice_rule(m.value for m in choices), value=value)
+
+
+def _keys(table: str, owner: type, shape: Shape = Shape.NUMBER, length: int = 0) -> list[Key]:
+    """A key per init field of ``owner``, named as the field, all of one shape."""
+    return [
+        Key(table, f.name, owner, f.name, shape, length)
+        for f in dataclasses.fields(owner)
+        if f.init
+    ]
+
+
+#: The keys of every table but ``weld`` (whose keys depend on ``weld.type``), in file order.
+KEYS: Mapping[str, tuple[Key, ...]] = {
+    "design": tuple(_keys("design", Design)),
+    "limits": tuple(_keys("limits", JointLimits, Shape.NUMBERS, 4)),
+    "scan": (
+        Key("scan", "pattern", ScanSpec, "pattern", Shape.CHOICE, choices=Pattern),
+        Key("scan", "side", ScanSpec, "side", Shape.WORD, optional=True),
+        Key("scan", "offset", ScanSpec, "offset"),
+        Key("scan", "sweep_length", ScanSpec, "sweep_length"),
+        Key("scan", "spacing", ScanSpec, "spacing"),
+        Key("scan", "resolution", ScanSpec, "resolution"),
+        Key("scan", "start_angle", ScanSpec, "start_angle", optional=True),
+        Key("scan", "span", ScanSpec, "span", optional=True),
+        Key("scan", "spacing_mode", ScanSpec, "spacing_mode", Shape.CHOICE, choices=SpacingMode),
+        Key("scan", "standoff", MotionSpec, "standoff"),
+        Key("scan", "arc_length_method", ScanSpec, "method", Shape.CHOICE,
+            choices=ArcLengthMethod),
+    ),  # fmt: skip
+    "motion": tuple(
+        k if k.name != "home" else Key("motion", "home", MotionSpec, "home", Shape.NUMBERS, 4)
+        for k in _keys("motion", MotionSpec)
+        if k.name != "standoff"  # the file has it as scan.standoff
+    ),
+    "checks": tuple(_keys("checks", ChecksSpec)),
+}
+
+
+def weld_type_names() -> tuple[str, ...]:
+    """The registered ``weld.type`` words, in registration order."""
+    return tuple(WELD_TYPES)
+
+
+def weld_keys(weld_class: type) -> tuple[Key, ...]:
+    """The ``weld.*`` keys of a weld class: its init fields, each with its default.
+
+    A field's shape follows its default: a list or tuple of numbers takes as many numbers, an
+    enum member a word from the enum, a string a word; every other field (a number, or no
+    default) takes a number.
+    """
+    out = []
+    for f in dataclasses.fields(weld_class):
+        if not f.init:
+            continue
+        key = Key("weld", f.name, weld_class, f.name)
+        default = key.default
+        if isinstance(default, tuple | list):
+            key = dataclasses.replace(key, shape=Shape.NUMBERS, length=len(default))
+        elif isinstance(default, enum.Enum):
+            key = dataclasses.replace(key, shape=Shape.CHOICE, choices=type(default))
+        elif isinstance(default, str):
+            key = dataclasses.replace(key, shape=Shape.WORD)
+        elif default is None:
+            key = dataclasses.replace(key, optional=True)
+        out.append(key)
+    return tuple(out)
+
+
+def _owner_keys() -> dict[tuple[str, str], str]:
+    out = {}
+    for keys in KEYS.values():
+        for k in keys:
+            out[(k.owner.__name__, k.parameter)] = k.dotted
+    return out
+
+
+_BY_OWNER: dict[tuple[str, str], str] = _owner_keys()
+
+
+def key_of(owner: str, parameter: str) -> str:
+    """The file key of a domain parameter, ``Owner.parameter`` if the file has none.
+
+    >>> key_of("ScanSpec", "method"), key_of("MotionSpec", "standoff")
+    ('scan.arc_length_method', 'scan.standoff')
+    >>> key_of("BranchWeld", "r1"), key_of("Spline", "knots")
+    ('weld.r1', 'Spline.knots')
+    """
+    key = _BY_OWNER.get((owner, parameter))
+    if key is not None:
+        return key
+    if any(cls.__name__ == owner for cls in WELD_TYPES.values()):
+        return f"weld.{parameter}"
+    return f"{owner}.{parameter}"
+
+
+def as_config_error(exc: ParameterError) -> ConfigError:
+    """The :class:`ConfigError` naming the file key of a domain object's parameter error.
+
+    Call it around anything that builds or plans from a config's domain objects (some relations
+    are found only while planning: a sweep past the side of the run pipe, a sample time longer
+    than a segment)::
+
+        try:
+            plan = plan_scan(config)
+        except ParameterError as exc:
+            raise as_config_error(exc) from None
+
+    Parameters
+    ----------
+    exc : ParameterError
+
+    Returns
+    -------
+    ConfigError
+        ``key[index] = value: rule``, the value shortened, with ``key`` the file key
+        (``Owner.parameter`` for a parameter the file does not set).
+
+    Examples
+    --------
+    >>> str(as_config_error(ParameterError("JointLimits", "jerk", -3, "must be > 0", index=1)))
+    'limits.jerk[1] = -3: must be > 0'
+    """
+    return ConfigError(key_of(exc.owner, exc.parameter), exc.rule, value=exc.value, index=exc.index)
