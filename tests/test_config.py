@@ -7,6 +7,7 @@ import math
 import subprocess
 import sys
 import tomllib
+from typing import ClassVar  # at module level: a dataclass reads the string annotation here
 
 import pytest
 
@@ -88,7 +89,7 @@ CATALOGUE = [
     ("position_min >= position_max",
      _toml(extra="[limits]\nposition_min = [-7.0, 1.2, 0.5, -2.6]\n"
                  "position_max = [7.0, 5.1, 0.4, 2.6]"),
-     r"limits\.position_min\[d3\] = 0\.5.*must be < position_max"),
+     r"limits\.position_min\[2\] = 0\.5.*must be < position_max"),
     ("home outside the limits", _toml(extra="[motion]\nhome = [0.0, 3.14, 0.01, 0.0]"),
      r"motion\.home\[2\] = 0\.01: must lie within the joint limits"),
     ("tilt limit of 120 deg", _toml(extra="[checks]\ntilt_limit_deg = 120.0"),
@@ -124,7 +125,7 @@ CATALOGUE = [
     ("equal position limits",
      _toml(extra="[limits]\nposition_min = [-7.0, 1.2, 0.5, -2.6]\n"
                  "position_max = [7.0, 5.1, 0.5, 2.6]"),
-     r"limits\.position_min\[d3\] = 0\.5.*must be < position_max"),
+     r"limits\.position_min\[2\] = 0\.5.*must be < position_max"),
     ("span of zero", _toml(span=0.0), r"scan\.span = 0\.0: must be > 0"),
     ("zero standoff", _toml(scan_keys="standoff = 0.0"), r"scan\.standoff = 0\.0: must be > 0"),
     ("transducer offset out of the arm plane wider than the pipe",
@@ -240,3 +241,261 @@ def test_config_file_with_a_byte_order_mark_loads(tmp_path):
     cfg = tmp_path / "bom.toml"
     cfg.write_bytes(b"\xef\xbb\xbf" + b'[weld]\ntype = "elbow"\n')
     assert load_config(cfg).weld.weld_type == "elbow"
+
+
+# --------------------------------------------------------------------------------------------
+# config_from_dict: every kind of bad input, one line naming the key, the value and the rule
+# --------------------------------------------------------------------------------------------
+def _cfg(**tables):
+    return {"weld": {"type": "circumferential"}, **tables}
+
+
+DICT_CATALOGUE = [
+    ("not a table of tables", ["weld"], r"^the config must be a table of tables, got \['weld'\]$"),
+    ("unknown table", _cfg(probe={}),
+     r"^probe: unknown key \(valid: design, limits, weld, scan, motion, checks\)$"),
+    ("unknown key", _cfg(motion={"sped": 1}),
+     r"^motion\.sped: unknown key \(valid: speed, acceleration, jerk, sample_time, home\)$"),
+    ("unknown scan key lists every scan key", _cfg(scan={"L": 1}),
+     r"^scan\.L: unknown key \(valid: pattern, side, offset, sweep_length, spacing, resolution, "
+     r"start_angle, span, spacing_mode, standoff, arc_length_method\)$"),
+    ("unknown checks key", _cfg(checks={"min_d2": 1}),
+     r"^checks\.min_d2: unknown key \(valid: min_d3, min_rho, tilt_limit_deg, "
+     r"max_spacing_error\)$"),
+    ("table not a table", _cfg(scan=[1, 2]), r"^scan = \[1, 2\]: must be a table$"),
+    ("string for a number", _cfg(design={"a4": "0.1"}), r"^design\.a4 = '0\.1': must be a number$"),
+    ("None for a number", _cfg(motion={"speed": None}),
+     r"^motion\.speed = None: must be a number$"),
+    ("list for a number", _cfg(checks={"min_d3": [0.1]}),
+     r"^checks\.min_d3 = \[0\.1\]: must be a number$"),
+    ("bool for a number", _cfg(scan={"offset": False}),
+     r"^scan\.offset = False: must be a number$"),
+    ("bool in a list", _cfg(limits={"jerk": [1, 1, True, 1]}),
+     r"^limits\.jerk\[2\] = True: must be a number$"),
+    ("too short a list", _cfg(motion={"home": [0, 3, 0.3]}),
+     r"^motion\.home = \[0, 3, 0\.3\]: must have 4 values, one per joint \(got 3\)$"),
+    ("too long a list", _cfg(limits={"velocity": [1, 1, 1, 1, 1]}),
+     r"^limits\.velocity = \[1, 1, 1, 1, 1\]: must have 4 values, one per joint \(got 5\)$"),
+    ("string for a list", _cfg(limits={"velocity": "1, 1, 1, 1"}),
+     r"^limits\.velocity = '1, 1, 1, 1': must be a list of 4 numbers, one per joint$"),
+    ("NaN", _cfg(design={"a1": math.nan}), r"^design\.a1 = nan: must be a finite number$"),
+    ("inf", _cfg(motion={"jerk": math.inf}), r"^motion\.jerk = inf: must be a finite number$"),
+    ("-inf in a list", _cfg(limits={"position_min": [-math.inf, 1.2, 0.05, -2.6]}),
+     r"^limits\.position_min\[0\] = -inf: must be a finite number$"),
+    ("huge int", _cfg(scan={"spacing": 10**400}),
+     r"^scan\.spacing = 1000000000000000000000000000000000000000000000000000000\[\.\.\.\]: "
+     r"must be a finite number$"),
+    ("huge int in a list", _cfg(motion={"home": [0, 3, 10**400, 0]}),
+     r"^motion\.home\[2\] = 1000.*\[\.\.\.\]: must be a finite number$"),
+    ("bad choice", _cfg(scan={"arc_length_method": "simpson"}),
+     r"^scan\.arc_length_method = 'simpson': must be one of 'equidistant', 'taylor' or 'exact'$"),
+    ("number for a choice", _cfg(scan={"spacing_mode": 1}),
+     r"^scan\.spacing_mode = 1: must be one of 'fixed' or 'even'$"),
+    ("number for the side", _cfg(scan={"side": 1}), r"^scan\.side = 1: must be a string$"),
+    ("bad weld type", {"weld": {"type": "tee"}},
+     r"^weld\.type = 'tee': must be one of 'circumferential', 'longitudinal', 'elbow' or "
+     r"'branch'$"),
+    ("missing weld type", {"scan": {}},
+     r"^weld\.type: missing \(required; one of 'circumferential', 'longitudinal', 'elbow' or "
+     r"'branch'\)$"),
+    ("out of range", _cfg(scan={"sweep_length": -100}),
+     r"^scan\.sweep_length = -100: must be > 0 m$"),
+    ("out of range, the file's word for the parameter", _cfg(scan={"standoff": 0}),
+     r"^scan\.standoff = 0: must be > 0 m$"),
+    ("out of range in checks", _cfg(checks={"tilt_limit_deg": 90}),
+     r"^checks\.tilt_limit_deg = 90: must be > 0 and < 90 deg$"),
+    ("out of range in motion", _cfg(motion={"sample_time": -1}),
+     r"^motion\.sample_time = -1: must be > 0 s$"),
+    ("taylor with N > d", _cfg(scan={"arc_length_method": "taylor", "resolution": 0.05}),
+     r"^scan\.resolution = 0\.05: must not exceed the spacing d = 0\.03 m with the taylor "
+     r"method$"),
+    ("home outside the limits", _cfg(motion={"home": [0, 3, 0.3, 2.7]}),
+     r"^motion\.home\[3\] = 2\.7: must lie within the joint limits \[-2\.6, 2\.6\]$"),
+    ("home outside given limits",
+     _cfg(limits={"position_max": [7, 5.1, 0.25, 2.6]}),
+     r"^motion\.home\[2\] = 0\.3: must lie within the joint limits \[0\.05, 0\.25\]$"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("label, data, match", DICT_CATALOGUE, ids=[c[0] for c in DICT_CATALOGUE])
+def test_bad_config_dict_is_one_config_error_line(label, data, match):
+    with pytest.raises(ConfigError, match=match) as info:
+        config_from_dict(data)
+    assert "\n" not in str(info.value)
+    assert len(str(info.value)) < 200
+
+
+def test_config_error_key_and_index():
+    with pytest.raises(ConfigError) as info:
+        config_from_dict(_cfg(motion={"home": [0, 3, 0.3, 2.7]}))
+    assert (info.value.key, info.value.index, info.value.value) == ("motion.home", 3, 2.7)
+    with pytest.raises(ConfigError) as info:
+        config_from_dict(_cfg(scan={"arc_length_method": "simpson"}))
+    assert info.value.key == "scan.arc_length_method"
+
+
+def test_ints_are_numbers_and_become_floats():
+    cfg = config_from_dict(
+        {"weld": {"type": "branch", "r2": 1}, "design": {"a1": 1}, "scan": {"offset": 0},
+         "limits": {"jerk": [8, 15, 3, 20]}, "motion": {"speed": 1, "home": [0, 3, 0.3, 0]}}
+    )  # fmt: skip
+    assert type(cfg.manipulator.design.a1) is float and cfg.manipulator.design.a1 == 1.0
+    assert all(type(v) is float for v in cfg.manipulator.limits.jerk)
+    assert type(cfg.weld.r2) is float and type(cfg.scan.offset) is float
+    assert type(cfg.motion.speed) is float and cfg.motion.home == (0.0, 3.0, 0.3, 0.0)
+    assert cfg.tables["weld"]["r2"] == 1.0 and type(cfg.tables["weld"]["r2"]) is float
+
+
+def test_optional_keys_may_be_none_in_a_dict():
+    cfg = config_from_dict(_cfg(scan={"side": None, "start_angle": None, "span": None}))
+    assert cfg.side is Side.ABOVE and cfg.scan.start_angle is None
+    assert cfg.tables["scan"]["span"] == pytest.approx(2 * math.pi)
+
+
+# --------------------------------------------------------------------------------------------
+# the one table: (owner, parameter) <-> key
+# --------------------------------------------------------------------------------------------
+def test_every_field_of_the_specs_has_exactly_one_key():
+    from dataclasses import fields
+
+    from pipescan.io.config import KEYS
+    from pipescan.kinematics import Design, JointLimits
+    from pipescan.planning.checks_spec import ChecksSpec
+    from pipescan.planning.motion_spec import MotionSpec
+    from pipescan.planning.scan_spec import ScanSpec
+
+    pairs = [(k.owner, k.parameter) for keys in KEYS.values() for k in keys]
+    assert len(pairs) == len(set(pairs))
+    for cls in (Design, JointLimits, ScanSpec, MotionSpec, ChecksSpec):
+        assert {p for o, p in pairs if o is cls} == {f.name for f in fields(cls) if f.init}, cls
+    dotted = [k.dotted for keys in KEYS.values() for k in keys]
+    assert len(dotted) == len(set(dotted))
+
+
+@pytest.mark.parametrize(
+    "owner, parameter, index, key",
+    [
+        ("ScanSpec", "sweep_length", None, "scan.sweep_length"),
+        ("ScanSpec", "method", None, "scan.arc_length_method"),
+        ("MotionSpec", "standoff", None, "scan.standoff"),
+        ("MotionSpec", "sample_time", None, "motion.sample_time"),
+        ("MotionSpec", "home", 2, "motion.home[2]"),
+        ("JointLimits", "jerk", 1, "limits.jerk[1]"),
+        ("Design", "zk", None, "design.zk"),
+        ("ChecksSpec", "min_rho", None, "checks.min_rho"),
+        ("BranchWeld", "r1", None, "weld.r1"),
+        ("ElbowWeld", "bend_angle", None, "weld.bend_angle"),
+        ("LongitudinalWeld", "z_end", None, "weld.z_end"),
+        ("CircumferentialWeld", "radius", None, "weld.radius"),
+        ("CylinderSplineCurve", "knots", None, "CylinderSplineCurve.knots"),  # not a file key
+        ("ScanSpec", "nonsense", None, "ScanSpec.nonsense"),
+    ],
+)
+def test_as_config_error_names_the_file_key(owner, parameter, index, key):
+    from pipescan.errors import ParameterError
+    from pipescan.io.config import as_config_error
+
+    err = as_config_error(ParameterError(owner, parameter, 0.3, "runs past the side", index))
+    assert isinstance(err, ConfigError)
+    assert str(err) == f"{key} = 0.3: runs past the side"
+    assert err.key == key.split("[")[0] and err.index == index
+
+
+def test_as_config_error_shortens_a_huge_value():
+    from pipescan.errors import ParameterError
+    from pipescan.io.config import as_config_error
+
+    err = as_config_error(ParameterError("ScanSpec", "span", list(range(10**5)), "must be > 0"))
+    assert len(str(err)) < 100 and str(err).startswith("scan.span = [0, 1, 2")
+
+
+# --------------------------------------------------------------------------------------------
+# weld keys from the weld registry: a registered weld type needs no edit of the config layer
+# --------------------------------------------------------------------------------------------
+@pytest.fixture
+def ring_weld(monkeypatch):
+    """A fifth weld type, registered for the test: a circumferential weld with a cap width."""
+    from dataclasses import dataclass
+
+    from pipescan.geometry.welds import WELD_TYPES, CircumferentialWeld
+    from pipescan.validation import set_number
+
+    @dataclass(frozen=True)
+    class RingWeld(CircumferentialWeld):
+        weld_type: ClassVar[str] = "ring"
+        cap_width: float = 0.02
+
+        def __post_init__(self) -> None:
+            super().__post_init__()
+            set_number(self, "cap_width", gt=0.0, unit="m")
+
+    monkeypatch.setitem(WELD_TYPES, "ring", RingWeld)
+    return RingWeld
+
+
+def test_a_registered_weld_type_loads_with_its_keys(ring_weld):
+    cfg = config_from_dict({"weld": {"type": "ring", "radius": 0.25, "cap_width": 0.03},
+                            "scan": {"span": 0.1, "sweep_length": 0.03}})  # fmt: skip
+    assert type(cfg.weld) is ring_weld
+    assert (cfg.weld.radius, cfg.weld.z_weld, cfg.weld.cap_width) == (0.25, -0.4, 0.03)
+    assert cfg.tables["weld"] == {"type": "ring", "radius": 0.25, "z_weld": -0.4, "cap_width": 0.03}
+    assert cfg.side is Side.ABOVE
+    # its defaults are the class's
+    assert config_from_dict({"weld": {"type": "ring"}}).tables["weld"]["cap_width"] == 0.02
+    plan = plan_scan(cfg)
+    assert plan.report.ok, [v.message for v in plan.report.violations]
+
+
+def test_a_registered_weld_type_has_its_errors(ring_weld):
+    with pytest.raises(ConfigError, match=r"^weld\.width: unknown key \(valid: type, radius, "
+                       r"z_weld, cap_width\)$"):  # fmt: skip
+        config_from_dict({"weld": {"type": "ring", "width": 0.03}})
+    with pytest.raises(ConfigError, match=r"^weld\.cap_width = -0\.01: must be > 0 m$"):
+        config_from_dict({"weld": {"type": "ring", "cap_width": -0.01}})
+    with pytest.raises(ConfigError, match=r"^weld\.cap_width = 'wide': must be a number$"):
+        config_from_dict({"weld": {"type": "ring", "cap_width": "wide"}})
+    with pytest.raises(ConfigError, match=r"^weld\.type = 'tee': must be one of 'circumferential'"
+                       r", 'longitudinal', 'elbow', 'branch' or 'ring'$"):  # fmt: skip
+        config_from_dict({"weld": {"type": "tee"}})
+    # no example file ships for it
+    with pytest.raises(ConfigError, match=r"^weld\.type = 'ring': has no example config$"):
+        example_config("ring")
+
+
+def test_weld_type_names_follow_the_registry(ring_weld):
+    from pipescan.io import config
+
+    assert config.WELD_TYPE_NAMES[-1] == "ring" and config.weld_type_names()[-1] == "ring"
+    assert set(config.WELD_TYPE_NAMES) == {"circumferential", "longitudinal", "elbow", "branch",
+                                           "ring"}  # fmt: skip
+
+
+# --------------------------------------------------------------------------------------------
+# one set of defaults: the dataclasses'
+# --------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("weld", WELD_TYPE_NAMES)
+def test_a_config_of_only_the_weld_type_takes_the_dataclass_defaults(weld):
+    from dataclasses import fields
+
+    from pipescan.geometry.welds import WELD_TYPES
+    from pipescan.kinematics import DEFAULT_HOME, Design, JointLimits
+    from pipescan.planning.checks_spec import ChecksSpec
+    from pipescan.planning.motion_spec import MotionSpec
+    from pipescan.planning.scan_spec import ScanSpec
+
+    cfg = config_from_dict({"weld": {"type": weld}})
+    assert cfg.manipulator.design == Design() and cfg.manipulator.limits == JointLimits()
+    assert cfg.weld == WELD_TYPES[weld]()
+    assert cfg.scan == ScanSpec(side=cfg.weld.sides[0])
+    assert cfg.motion == MotionSpec() and cfg.motion.home == DEFAULT_HOME
+    assert cfg.checks == ChecksSpec()
+    assert cfg.tables["scan"]["sweep_length"] == 0.10
+    for f in fields(ChecksSpec):
+        assert cfg.tables["checks"][f.name] == f.default
+
+
+def test_the_config_layer_does_not_import_pydantic():
+    code = ("import sys, pipescan.io.config; "
+            "print('pydantic' in sys.modules or 'pydantic_core' in sys.modules)")  # fmt: skip
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.stdout.strip() == "False", out.stderr

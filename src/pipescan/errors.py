@@ -111,7 +111,7 @@ class ConfigError(InputError):
     Parameters
     ----------
     key : str
-        Dotted name of the offending key, for example ``"scan.spacing"`` (``""`` for an error
+        Dotted name of the offending key, ``table.key`` (``""`` for an error
         of the whole file, such as invalid TOML).
     message : str
         What is wrong: the rule the value breaks, or the whole reason.
@@ -122,10 +122,12 @@ class ConfigError(InputError):
 
     Examples
     --------
-    >>> str(ConfigError("scan.spacing", "must be > 0 m", value=-0.01))
-    'scan.spacing = -0.01: must be > 0 m'
-    >>> str(ConfigError("limits.jerk", "must be > 0", value=-3, index=1))
-    'limits.jerk[1] = -3: must be > 0'
+    >>> str(ConfigError("table.key", "must be > 0 m", value=-0.01))
+    'table.key = -0.01: must be > 0 m'
+    >>> str(ConfigError("table.vector", "must be > 0", value=-3, index=1))
+    'table.vector[1] = -3: must be > 0'
+    >>> str(ConfigError("table.name", "unknown key (valid: key, vector)"))
+    'table.name: unknown key (valid: key, vector)'
     """
 
     def __init__(
