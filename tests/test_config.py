@@ -263,6 +263,10 @@ DICT_CATALOGUE = [
      r"^checks\.min_d2: unknown key \(valid: min_d3, min_rho, tilt_limit_deg, "
      r"max_spacing_error\)$"),
     ("table not a table", _cfg(scan=[1, 2]), r"^scan = \[1, 2\]: must be a table$"),
+    ("a huge unknown key", _cfg(scan={"x" * 10**5: 1}), r"^scan\.x{35}\[\.\.\.\]: unknown key"),
+    ("a huge unknown table", _cfg(**{"t" * 10**5: {}}), r"^t{35}\[\.\.\.\]: unknown key"),
+    ("a huge list", _cfg(limits={"jerk": list(range(10**5))}),
+     r"^limits\.jerk = \[0, 1, 2, .*\[\.\.\.\]: must have 4 values, one per joint \(got 100000\)$"),
     ("string for a number", _cfg(design={"a4": "0.1"}), r"^design\.a4 = '0\.1': must be a number$"),
     ("None for a number", _cfg(motion={"speed": None}),
      r"^motion\.speed = None: must be a number$"),
@@ -499,3 +503,17 @@ def test_the_config_layer_does_not_import_pydantic():
             "print('pydantic' in sys.modules or 'pydantic_core' in sys.modules)")  # fmt: skip
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.stdout.strip() == "False", out.stderr
+
+
+def test_a_key_of_the_table_is_consistent():
+    from pipescan.io.config import Key, Shape
+    from pipescan.planning.scan_spec import Pattern, ScanSpec
+
+    with pytest.raises(TypeError, match="CHOICE"):
+        Key("scan", "pattern", ScanSpec, "pattern", Shape.CHOICE)
+    with pytest.raises(TypeError, match="CHOICE"):
+        Key("scan", "pattern", ScanSpec, "pattern", Shape.WORD, choices=Pattern)
+    with pytest.raises(TypeError, match="NUMBERS"):
+        Key("scan", "offset", ScanSpec, "offset", Shape.NUMBERS)
+    with pytest.raises(LookupError, match="ScanSpec has no field 'nope'"):
+        _ = Key("scan", "nope", ScanSpec, "nope").default

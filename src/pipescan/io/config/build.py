@@ -38,6 +38,12 @@ def _named_by_key() -> Iterator[None]:
         raise as_config_error(exc) from None
 
 
+def _short(name: object, limit: int = 40) -> str:
+    """A key name as a message shows it: cut short if it is long."""
+    text = str(name)
+    return text if len(text) <= limit else text[: limit - 5] + "[...]"
+
+
 def _read_table(table: str, keys: Sequence[Key], data: object) -> dict[Key, object]:
     """The given keys of one table, each value checked for its key's shape."""
     if not isinstance(data, Mapping):
@@ -52,7 +58,8 @@ def _read_table(table: str, keys: Sequence[Key], data: object) -> dict[Key, obje
             continue
         key = by_name.get(name)
         if key is None:
-            raise ConfigError(f"{table}.{name}", f"unknown key (valid: {', '.join(valid)})")
+            where = f"{table}.{_short(name)}"
+            raise ConfigError(where, f"unknown key (valid: {', '.join(valid)})")
         out[key] = key.check(value)
     for key in keys:
         if key.required and key not in out:
@@ -108,7 +115,7 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
         raise ConfigError("", f"the config must be a table of tables, got {short_repr(data)}")
     for name in data:
         if name not in TABLES:
-            raise ConfigError(str(name), f"unknown key (valid: {', '.join(TABLES)})")
+            raise ConfigError(_short(name), f"unknown key (valid: {', '.join(TABLES)})")
     weld_class = _weld_class(data.get("weld"))
     values: dict[Key, object] = {}
     for table in TABLES:

@@ -92,6 +92,12 @@ class Key:
     choices: type[enum.Enum] | None = None
     optional: bool = False
 
+    def __post_init__(self) -> None:
+        if (self.shape is Shape.CHOICE) != (self.choices is not None):
+            raise TypeError(f"{self.dotted}: a CHOICE key and only a CHOICE key has choices")
+        if (self.shape is Shape.NUMBERS) != (self.length > 0):
+            raise TypeError(f"{self.dotted}: a NUMBERS key and only a NUMBERS key has a length")
+
     @property
     def dotted(self) -> str:
         """``table.name``, the key as the file spells it."""
@@ -133,9 +139,9 @@ class Key:
             return _number(self.dotted, value)
         if self.shape is Shape.NUMBERS:
             return _numbers(self.dotted, value, self.length)
-        if self.shape is Shape.CHOICE and self.choices is not None:
+        if self.choices is not None:  # Shape.CHOICE
             return _choice(self.dotted, value, self.choices)
-        if not isinstance(value, str):
+        if not isinstance(value, str):  # Shape.WORD
             raise ConfigError(self.dotted, "must be a string", value=value)
         return value
 
@@ -196,10 +202,12 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
         Key("scan", "arc_length_method", ScanSpec, "method", Shape.CHOICE,
             choices=ArcLengthMethod),
     ),  # fmt: skip
-    "motion": tuple(
-        k if k.name != "home" else Key("motion", "home", MotionSpec, "home", Shape.NUMBERS, 4)
-        for k in _keys("motion", MotionSpec)
-        if k.name != "standoff"  # the file has it as scan.standoff
+    "motion": (  # MotionSpec.standoff is scan.standoff
+        Key("motion", "speed", MotionSpec, "speed"),
+        Key("motion", "acceleration", MotionSpec, "acceleration"),
+        Key("motion", "jerk", MotionSpec, "jerk"),
+        Key("motion", "sample_time", MotionSpec, "sample_time"),
+        Key("motion", "home", MotionSpec, "home", Shape.NUMBERS, 4),
     ),
     "checks": tuple(_keys("checks", ChecksSpec)),
 }
