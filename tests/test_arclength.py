@@ -292,7 +292,7 @@ def test_taylor_spacing_is_foot_to_foot() -> None:
     np.testing.assert_allclose(sp.params, feet, rtol=0, atol=1e-12)
 
 
-class _Exp:
+class _Exp(Curve):
     """``Phi(u) = (exp(5 u), 0, 0)`` on [0, 1]: speed grows fast, so eq. 25 can step backwards."""
 
     interval = (0.0, 1.0)

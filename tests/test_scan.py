@@ -22,7 +22,7 @@ from test_welds import (
     weld_point,
 )
 
-from pipescan.errors import ConfigError
+from pipescan.errors import ConfigError, ParameterError
 from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
 from pipescan.geometry.welds import (
     BranchWeld,
@@ -268,35 +268,35 @@ def test_scan_spec_accepts_config_words():
 @pytest.mark.parametrize(
     ("weld", "kwargs", "key", "rule"),
     [
-        (BranchWeld(), {"side": Side.ABOVE}, "scan.side", "valid sides: 'run', 'branch'"),
-        (CircumferentialWeld(), {"side": Side.RUN}, "scan.side", "'above', 'below'"),
-        (BranchWeld(), {"span": 7.0}, "scan.span", "one turn"),
-        (LongitudinalWeld(), {"span": 0.31}, "scan.span", "seam"),
-        (LongitudinalWeld(), {"start_angle": -0.1, "span": 0.01}, "scan.start_angle", "z_start"),
-        (LongitudinalWeld(), {"start_angle": -0.3}, "scan.start_angle", "z_end"),
-        (BranchWeld(), {"sweep_length": 0.2}, "scan.sweep_length", "side of the run pipe"),
-        (BranchWeld(), {"offset": 0.19}, "scan.offset", "side of the run pipe"),
+        (BranchWeld(), {"side": Side.ABOVE}, "ScanSpec.side", "valid sides: 'run', 'branch'"),
+        (CircumferentialWeld(), {"side": Side.RUN}, "ScanSpec.side", "'above', 'below'"),
+        (BranchWeld(), {"span": 7.0}, "ScanSpec.span", "one turn"),
+        (LongitudinalWeld(), {"span": 0.31}, "ScanSpec.span", "seam"),
+        (LongitudinalWeld(), {"start_angle": -0.1, "span": 0.01}, "ScanSpec.start_angle", "z_start"),
+        (LongitudinalWeld(), {"start_angle": -0.3}, "ScanSpec.start_angle", "z_end"),
+        (BranchWeld(), {"sweep_length": 0.2}, "ScanSpec.sweep_length", "side of the run pipe"),
+        (BranchWeld(), {"offset": 0.19}, "ScanSpec.offset", "side of the run pipe"),
         (
             BranchWeld(),
             {"offset": 0.19, "pattern": Pattern.SIMPLE},
-            "scan.offset",
+            "ScanSpec.offset",
             "side of the run pipe",
         ),
-        (ElbowWeld(), {"side": Side.ELBOW, "sweep_length": 0.3}, "scan.sweep_length", "bend"),
+        (ElbowWeld(), {"side": Side.ELBOW, "sweep_length": 0.3}, "ScanSpec.sweep_length", "bend"),
         (
             ElbowWeld(),
             {"side": Side.ELBOW, "offset": 0.3, "pattern": Pattern.SIMPLE},
-            "scan.offset",
+            "ScanSpec.offset",
             "bend",
         ),
-        (LongitudinalWeld(), {"sweep_length": 1.0}, "scan.sweep_length", "half the circumference"),
-        (LongitudinalWeld(), {"offset": 1.0, "pattern": "simple"}, "scan.offset", "half"),
+        (LongitudinalWeld(), {"sweep_length": 1.0}, "ScanSpec.sweep_length", "half the circumference"),
+        (LongitudinalWeld(), {"offset": 1.0, "pattern": "simple"}, "ScanSpec.offset", "half"),
     ],
 )
 def test_bad_scan_for_the_weld(weld, kwargs, key, rule):
-    with pytest.raises(ConfigError, match=key.replace(".", r"\.") + ".*" + rule) as info:
+    with pytest.raises(ParameterError, match=key.replace(".", r"\.") + ".*" + rule) as info:
         build_scan(weld, ScanSpec(**kwargs))
-    assert info.value.key == key
+    assert (info.value.owner, info.value.parameter) == tuple(key.split("."))
 
 
 def test_run_side_sweep_near_the_side_only_where_the_section_is_long():
@@ -305,7 +305,7 @@ def test_run_side_sweep_near_the_side_only_where_the_section_is_long():
     spec = ScanSpec(sweep_length=0.3, start_angle=np.pi / 2 - 0.05, span=0.1, spacing=0.01)
     path = build_scan(weld, spec)
     check_path(path, n_checked=3)
-    with pytest.raises(ConfigError, match=r"scan\.sweep_length"):
+    with pytest.raises(ParameterError, match=r"ScanSpec\.sweep_length"):
         build_scan(weld, ScanSpec(sweep_length=0.3))
 
 
@@ -348,8 +348,8 @@ def test_random_scans_keep_their_properties(case, pattern, mode, c, length, d, s
     )
     try:
         path = build_scan(weld, spec)
-    except ConfigError as exc:  # only a scan leaving the part may be refused here
-        assert exc.key in ("scan.offset", "scan.sweep_length")
+    except ParameterError as exc:  # only a scan leaving the part may be refused here
+        assert exc.owner == "ScanSpec" and exc.parameter in ("offset", "sweep_length")
         assert isinstance(weld, BranchWeld | ElbowWeld) and side in (Side.RUN, Side.ELBOW)
         return
     check_path(path, n_checked=3)

@@ -16,7 +16,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from pipescan.errors import ConfigError, InputError
+from pipescan.errors import InputError, ParameterError
 from pipescan.geometry.welds import (
     AxialLine,
     BranchWeld,
@@ -217,37 +217,38 @@ def feet_range(weld) -> tuple[float, float]:
 @pytest.mark.parametrize(
     ("make", "key"),
     [
-        (lambda: CircumferentialWeld(radius=0.0), "weld.radius"),
-        (lambda: CircumferentialWeld(radius=-0.3), "weld.radius"),
-        (lambda: CircumferentialWeld(radius=float("nan")), "weld.radius"),
-        (lambda: CircumferentialWeld(radius="0.3"), "weld.radius"),
-        (lambda: CircumferentialWeld(z_weld=float("inf")), "weld.z_weld"),
-        (lambda: CircumferentialWeld(z_weld=True), "weld.z_weld"),
-        (lambda: LongitudinalWeld(z_start=-0.3, z_end=-0.3), "weld.z_end"),
-        (lambda: LongitudinalWeld(z_start=-0.2, z_end=-0.3), "weld.z_end"),
-        (lambda: LongitudinalWeld(azimuth=float("nan")), "weld.azimuth"),
-        (lambda: LongitudinalWeld(radius=0), "weld.radius"),
-        (lambda: ElbowWeld(bend_radius=0.30), "weld.bend_radius"),
-        (lambda: ElbowWeld(bend_radius=0.2), "weld.bend_radius"),
-        (lambda: ElbowWeld(bend_angle=0.0), "weld.bend_angle"),
-        (lambda: ElbowWeld(bend_angle=3.5), "weld.bend_angle"),
-        (lambda: ElbowWeld(bend_azimuth=float("nan")), "weld.bend_azimuth"),
-        (lambda: BranchWeld(r1=0.35, r2=0.35), "weld.r1"),
-        (lambda: BranchWeld(r1=0.4, r2=0.35), "weld.r1"),
-        (lambda: BranchWeld(r1=-0.1), "weld.r1"),
-        (lambda: BranchWeld(r2=0.0), "weld.r2"),
-        (lambda: BranchWeld(z0k=float("nan")), "weld.z0k"),
-        (lambda: BranchWeld(gamma=None), "weld.gamma"),
+        (lambda: CircumferentialWeld(radius=0.0), "CircumferentialWeld.radius"),
+        (lambda: CircumferentialWeld(radius=-0.3), "CircumferentialWeld.radius"),
+        (lambda: CircumferentialWeld(radius=float("nan")), "CircumferentialWeld.radius"),
+        (lambda: CircumferentialWeld(radius="0.3"), "CircumferentialWeld.radius"),
+        (lambda: CircumferentialWeld(z_weld=float("inf")), "CircumferentialWeld.z_weld"),
+        (lambda: CircumferentialWeld(z_weld=True), "CircumferentialWeld.z_weld"),
+        (lambda: LongitudinalWeld(z_start=-0.3, z_end=-0.3), "LongitudinalWeld.z_end"),
+        (lambda: LongitudinalWeld(z_start=-0.2, z_end=-0.3), "LongitudinalWeld.z_end"),
+        (lambda: LongitudinalWeld(azimuth=float("nan")), "LongitudinalWeld.azimuth"),
+        (lambda: LongitudinalWeld(radius=0), "LongitudinalWeld.radius"),
+        (lambda: ElbowWeld(bend_radius=0.30), "ElbowWeld.bend_radius"),
+        (lambda: ElbowWeld(bend_radius=0.2), "ElbowWeld.bend_radius"),
+        (lambda: ElbowWeld(bend_angle=0.0), "ElbowWeld.bend_angle"),
+        (lambda: ElbowWeld(bend_angle=3.5), "ElbowWeld.bend_angle"),
+        (lambda: ElbowWeld(bend_azimuth=float("nan")), "ElbowWeld.bend_azimuth"),
+        (lambda: BranchWeld(r1=0.35, r2=0.35), "BranchWeld.r1"),
+        (lambda: BranchWeld(r1=0.4, r2=0.35), "BranchWeld.r1"),
+        (lambda: BranchWeld(r1=-0.1), "BranchWeld.r1"),
+        (lambda: BranchWeld(r2=0.0), "BranchWeld.r2"),
+        (lambda: BranchWeld(z0k=float("nan")), "BranchWeld.z0k"),
+        (lambda: BranchWeld(gamma=None), "BranchWeld.gamma"),
     ],
 )
 def test_bad_weld_parameters(make, key):
-    with pytest.raises(ConfigError, match=key.replace(".", r"\.")) as info:
+    with pytest.raises(ParameterError, match=key.replace(".", r"\.") + " = ") as info:
         make()
-    assert info.value.key == key
+    owner, parameter = key.split(".")
+    assert (info.value.owner, info.value.parameter) == (owner, parameter)
 
 
 def test_equal_tee_message():
-    with pytest.raises(ConfigError, match="equal tee"):
+    with pytest.raises(ParameterError, match="equal tee"):
         BranchWeld(r1=0.3, r2=0.3)
 
 
@@ -255,11 +256,12 @@ def test_equal_tee_message():
 def test_wrong_side_lists_valid_sides(weld):
     wrong = next(s for s in Side if s not in weld.sides)
     with pytest.raises(
-        ConfigError, match="valid sides: " + ", ".join(repr(s.value) for s in weld.sides)
+        ParameterError, match="valid sides: " + ", ".join(repr(s.value) for s in weld.sides)
     ):
         weld.surface(wrong)
-    with pytest.raises(ConfigError, match="scan.side"):
+    with pytest.raises(ParameterError, match=r"ScanSpec\.side = 'sideways'") as info:
         weld.check_side("sideways")
+    assert (info.value.owner, info.value.parameter) == ("ScanSpec", "side")
     assert weld.check_side(weld.sides[1].value) is weld.sides[1]
 
 
@@ -457,31 +459,32 @@ def test_run_side_sweep_at_cos_u_zero_is_a_horizontal_line():
 @pytest.mark.parametrize(
     ("weld", "side", "v", "key"),
     [
-        (BranchWeld(), Side.RUN, 0.25, "scan.sweep_length"),
-        (ElbowWeld(), Side.ELBOW, 0.30, "scan.sweep_length"),
+        (BranchWeld(), Side.RUN, 0.25, "ScanSpec.sweep_length"),
+        (ElbowWeld(), Side.ELBOW, 0.30, "ScanSpec.sweep_length"),
     ],
 )
 def test_sweep_past_the_part_is_refused(weld, side, v, key):
-    with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
+    with pytest.raises(ParameterError, match=key.replace(".", r"\.")) as info:
         weld.sweep(side, 0.0, 0.01, v)
+    assert (info.value.owner, info.value.parameter) == tuple(key.split("."))
 
 
 def test_extent_checks_name_the_key():
     limit = BranchWeld().length_to_side(0.0, 0.0)
     # Independent: the quarter ellipse from r1 to the side at u = 0 is a circle arc.
     assert limit == pytest.approx(0.35 * math.acos(0.30 / 0.35), abs=1e-12)
-    with pytest.raises(ConfigError, match=r"scan\.offset.*side of the run pipe"):
-        BranchWeld().check_extent(Side.RUN, limit * 1.001, 0.0, 0.1, "scan.offset")
-    BranchWeld().check_extent(Side.RUN, 0.5, 1.4, 1.7, "scan.offset")  # long near cos u = 0
-    with pytest.raises(ConfigError, match=r"scan\.sweep_length.*half the circumference"):
-        LongitudinalWeld().check_extent(Side.CW, 1.0, -0.5, -0.4, "scan.sweep_length")
+    with pytest.raises(ParameterError, match=r"ScanSpec\.offset.*side of the run pipe"):
+        BranchWeld().check_extent(Side.RUN, limit * 1.001, 0.0, 0.1, "offset")
+    BranchWeld().check_extent(Side.RUN, 0.5, 1.4, 1.7, "offset")  # long near cos u = 0
+    with pytest.raises(ParameterError, match=r"ScanSpec\.sweep_length.*half the circumference"):
+        LongitudinalWeld().check_extent(Side.CW, 1.0, -0.5, -0.4, "sweep_length")
     # Elbow: the intrados (alpha = pi, at w = bend_azimuth) is the shortest torus circle.
     elbow = ElbowWeld()
     v_ok = 0.99 * (elbow.bend_radius - elbow.radius) * elbow.bend_angle
-    elbow.check_extent(Side.ELBOW, v_ok, -0.1, 0.1, "scan.offset")
-    with pytest.raises(ConfigError, match=r"scan\.offset.*bend angle"):
-        elbow.check_extent(Side.ELBOW, v_ok / 0.98, -0.1, 0.1, "scan.offset")
-    elbow.check_extent(Side.ELBOW, v_ok / 0.98, 2.0, 4.0, "scan.offset")  # extrados side
+    elbow.check_extent(Side.ELBOW, v_ok, -0.1, 0.1, "offset")
+    with pytest.raises(ParameterError, match=r"ScanSpec\.offset.*bend angle"):
+        elbow.check_extent(Side.ELBOW, v_ok / 0.98, -0.1, 0.1, "offset")
+    elbow.check_extent(Side.ELBOW, v_ok / 0.98, 2.0, 4.0, "offset")  # extrados side
 
 
 def test_bad_sweep_arguments():

@@ -20,6 +20,7 @@ from pipescan.geometry.curves import (
     Torus,
     TorusCircle,
 )
+from pipescan.geometry.surfaces import CylinderSurface, Surface, TorusSurface
 from pipescan.geometry.welds import (
     WELD_TYPES,
     BranchWeld,
@@ -28,6 +29,7 @@ from pipescan.geometry.welds import (
     LongitudinalWeld,
     Side,
     Weld,
+    register_weld,
 )
 
 __all__ = [
@@ -46,6 +48,9 @@ __all__ = [
     "RunPipeSection",
     "Torus",
     "TorusCircle",
+    "Surface",
+    "CylinderSurface",
+    "TorusSurface",
     "WELD_TYPES",
     "BranchWeld",
     "CircumferentialWeld",
@@ -53,4 +58,5 @@ __all__ = [
     "LongitudinalWeld",
     "Side",
     "Weld",
+    "register_weld",
 ]

@@ -19,9 +19,14 @@ from the first
 foot to its foot and ``v`` the distance along the sweep curve from the weld; for index moves and
 the simple path ``u`` follows the current weld parameter and ``v`` is constant.
 
+When the weld cannot take the scan (a side it does not have, a start off the seam, a span
+beyond one turn, an offset or sweep leaving the part, a spacing the arc-length layer refuses),
+:func:`build_scan` raises :class:`~pipescan.errors.ParameterError` on the
+:class:`~pipescan.planning.scan_spec.ScanSpec` field at fault.
+
 References
 ----------
-``spec/WELDS.md`` (scan vocabulary, patterns); paper section 3.1 (spacing of the feet).
+``docs/welds.md`` (scan vocabulary, patterns); paper section 3.1 (spacing of the feet).
 """
 
 from __future__ import annotations
@@ -33,15 +38,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from pipescan.errors import ConfigError, InputError
-from pipescan.geometry.arclength import (
-    ArcLengthMethod,
-    Spacing,
-    curve_length,
-    spacing_parameters,
-)
-from pipescan.geometry.curves import CircleArc, Curve, Line, Reversed, TorusCircle
-from pipescan.geometry.welds import AxialLine, Side, Weld
+from pipescan.errors import InputError, ParameterError
+from pipescan.geometry.arclength import ArcLengthMethod, Spacing, spacing_parameters
+from pipescan.geometry.curves import Curve
+from pipescan.geometry.welds import Side, Weld
 from pipescan.planning.scan_spec import Pattern, ScanSpec
 from pipescan.planning.segments import PathSegment, SegmentKind
 
@@ -145,16 +145,7 @@ class _AlongCoordinates:
 
 def segment_length(curve: Curve) -> float:
     """Exact arc length of a curve over its interval [m] (closed forms where there are some)."""
-    a, b = curve.interval
-    if isinstance(curve, Reversed):
-        return segment_length(curve.curve)
-    if isinstance(curve, Line | AxialLine):
-        return float(curve.length)
-    if isinstance(curve, CircleArc):
-        return float(curve.radius * (b - a))
-    if isinstance(curve, TorusCircle):
-        return float(curve.radius * (b - a))
-    return curve_length(curve, rtol=1e-13)
+    return curve.length
 
 
 # --------------------------------------------------------------------------------------------
@@ -163,7 +154,8 @@ def segment_length(curve: Curve) -> float:
 
 
 def _resolve(weld: Weld, spec: ScanSpec) -> tuple[Side, float, float, bool]:
-    """Side, start, span and whether the span is a full closed turn; ConfigError if invalid."""
+    """Side, start, span and whether the span is a full closed turn; ParameterError on the
+    ScanSpec field at fault if the weld cannot take them."""
     side = spec.side if spec.side is not None else weld.sides[0]
     side = weld.check_side(side)
     start = spec.start_angle if spec.start_angle is not None else weld.default_start
@@ -176,8 +168,8 @@ def _resolve(weld: Weld, spec: ScanSpec) -> tuple[Side, float, float, bool]:
         span = spec.span
         if span > max_span * (1.0 + 1e-12):
             what = "one turn" if weld.closed else "the seam left after the start"
-            raise ConfigError(
-                "scan.span", f"must be <= {what} ({max_span:.12g} {unit}), got {span!r} {unit}"
+            raise ParameterError(
+                "ScanSpec", "span", span, f"must be <= {what} ({max_span:.12g} {unit})"
             )
         span = min(span, max_span)
     full_turn = weld.closed and abs(span - max_span) <= 1e-12 * max_span
@@ -186,7 +178,7 @@ def _resolve(weld: Weld, spec: ScanSpec) -> tuple[Side, float, float, bool]:
 
 def _simple(weld: Weld, spec: ScanSpec, side: Side, start: float, span: float) -> ScanPath:
     c = spec.offset
-    weld.check_extent(side, c, start, start + span, "scan.offset")
+    weld.check_extent(side, c, start, start + span, "offset")
     curve = weld.offset_curve(side, c, start, start + span)
     segment = PathSegment(
         kind=SegmentKind.PATH,
@@ -201,15 +193,15 @@ def _simple(weld: Weld, spec: ScanSpec, side: Side, start: float, span: float) -
     return ScanPath((segment,), None, weld, spec, side, feet)
 
 
-def _meander(
-    weld: Weld, spec: ScanSpec, side: Side, start: float, span: float, full_turn: bool
-) -> ScanPath:
-    c, length = spec.offset, spec.sweep_length
-    far = c + length
-    weld.check_extent(side, c, start, start + span, "scan.offset")
-    weld.check_extent(side, far, start, start + span, "scan.sweep_length")
+#: The ScanSpec field behind each argument of the arc-length layer that it may refuse.
+_SPACING_FIELDS = {"d": "spacing", "resolution": "resolution", "span": "span"}
+
+
+def _spacing(weld: Weld, spec: ScanSpec, start: float, span: float) -> Spacing:
+    """The feet of the sweeps; a refusal of the arc-length layer becomes a ParameterError on
+    the ScanSpec field at fault (``spacing`` unless the layer names another)."""
     try:
-        spacing = spacing_parameters(
+        return spacing_parameters(
             weld.centreline,
             spec.spacing,
             u_start=start,
@@ -218,10 +210,21 @@ def _meander(
             method=spec.method,
             resolution=spec.resolution if spec.method is ArcLengthMethod.TAYLOR else None,
         )
-    except ConfigError:
-        raise
+    except ParameterError as exc:
+        field = _SPACING_FIELDS.get(exc.parameter, "spacing")
+        raise ParameterError("ScanSpec", field, exc.value, exc.rule) from None
     except InputError as exc:
-        raise ConfigError("scan.spacing", str(exc)) from None
+        raise ParameterError("ScanSpec", "spacing", spec.spacing, str(exc)) from None
+
+
+def _meander(
+    weld: Weld, spec: ScanSpec, side: Side, start: float, span: float, full_turn: bool
+) -> ScanPath:
+    c, length = spec.offset, spec.sweep_length
+    far = c + length
+    weld.check_extent(side, c, start, start + span, "offset")
+    weld.check_extent(side, far, start, start + span, "sweep_length")
+    spacing = _spacing(weld, spec, start, span)
     feet = np.array(spacing.params, dtype=float)
     if weld.closed and full_turn and feet.size > 1:
         # Never sweep the first foot twice (a foot one period on, within rounding).
@@ -273,8 +276,7 @@ def build_scan(weld: Weld, spec: ScanSpec) -> ScanPath:
     Parameters
     ----------
     weld : Weld
-        One of :class:`~pipescan.geometry.welds.CircumferentialWeld`, ``LongitudinalWeld``,
-        ``ElbowWeld``, ``BranchWeld``.
+        Any registered weld type (:data:`~pipescan.geometry.welds.WELD_TYPES`).
     spec : ScanSpec
 
     Returns
@@ -284,16 +286,17 @@ def build_scan(weld: Weld, spec: ScanSpec) -> ScanPath:
 
     Raises
     ------
-    ConfigError
-        A side the weld does not have (``scan.side``), a start off the seam
-        (``scan.start_angle``), a span beyond one turn or the seam (``scan.span``), an offset or
-        sweep leaving the part -- past the side of the run pipe, past the elbow's end, past half
-        the circumference of a longitudinal weld (``scan.offset``, ``scan.sweep_length``) --, or a
-        spacing the arc-length layer refuses (``scan.spacing``).
+    ParameterError
+        With owner ``"ScanSpec"`` and the field at fault: a side the weld does not have
+        (``side``), a start off the seam (``start_angle``), a span beyond one turn or the seam
+        (``span``), an offset or sweep leaving the part -- past the side of the run pipe, past
+        the elbow's end, past half the circumference of a longitudinal weld (``offset``,
+        ``sweep_length``) --, or a spacing the arc-length layer refuses (``spacing``,
+        ``resolution``).
 
     References
     ----------
-    ``spec/WELDS.md`` (patterns); paper section 3.1 (spacing).
+    ``docs/welds.md`` (patterns); paper section 3.1 (spacing).
     """
     side, start, span, full_turn = _resolve(weld, spec)
     if spec.pattern is Pattern.SIMPLE:

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import enum
+import math
+import numbers
 from dataclasses import dataclass
 
 from pipescan.errors import ConfigError
 from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
-from pipescan.geometry.welds import Side, _check_finite
+from pipescan.geometry.welds import Side
 
 __all__ = ["Pattern", "ScanSpec"]
 
@@ -17,6 +19,15 @@ class Pattern(enum.Enum):
 
     SIMPLE = "simple"
     MEANDER = "meander"
+
+
+def _check_finite(key: str, value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ConfigError(key, f"must be a number, got {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ConfigError(key, f"must be finite, got {value!r}")
+    return v
 
 
 def _enum(key: str, cls: type[enum.Enum], value: object) -> enum.Enum:

@@ -1,0 +1,302 @@
+"""The weld base class and what the weld types share: sides, sweeps, offset maps, helpers.
+
+Every weld type is a frozen dataclass subclass of :class:`Weld` whose fields are its parameters
+(with their defaults), registered under its ``weld.type`` word by
+:func:`~pipescan.geometry.welds.registry.register_weld`. A weld offers
+
+- ``centreline``: the weld centreline as a :class:`~pipescan.geometry.curves.Curve` whose
+  parameter is the *weld parameter* ``w`` (the base-frame azimuth for the circumferential, elbow
+  and branch welds, the height ``Z`` for the longitudinal seam);
+- ``sides``: the :class:`Side` values a scan may take;
+- ``surface(side)``: the part surface on that side (a :class:`~pipescan.geometry.surfaces.Surface`);
+- ``sweep(side, foot, v0, v1)``: the sweep curve leaving the weld at weld parameter ``foot``,
+  from offset ``v0`` to offset ``v1`` (distances along the sweep curve, exact), with its
+  parameter-to-offset map;
+- ``offset_curve(side, v, w0, w1)``: the points at offset ``v`` for weld parameters in
+  ``[w0, w1]``; its own parameter *is* the weld parameter;
+- ``meshes(side=None, extent=...)``: grids of the pipes for plotting; ``clearance(points)``.
+
+When the geometry refuses a scan parameter (a side the weld does not have, a start off the
+seam, an offset leaving the part), it raises :class:`~pipescan.errors.ParameterError` with the
+owner ``"ScanSpec"`` and the field at fault. All positions are in the base frame F0 (``z0`` =
+axis of the clamped pipe), in metres; angles in radians. ``docs/welds.md`` describes the frames
+of each weld; ``docs/extending.md`` how to add a weld type.
+"""
+
+from __future__ import annotations
+
+import abc
+import enum
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from pipescan.errors import InputError, ParameterError
+from pipescan.geometry.arclength.quadrature import arc_length
+from pipescan.geometry.curves.base import TWO_PI, Z0, Curve, Reversed, _check_range
+from pipescan.geometry.curves.primitives import CircleArc
+from pipescan.geometry.surfaces import Surface
+from pipescan.validation import check_number
+
+__all__ = [
+    "Side",
+    "Weld",
+    "Sweep",
+    "Mesh",
+    "AffineOffset",
+    "ArcOffset",
+    "oriented",
+    "check_offsets",
+    "check_range",
+    "circle_z",
+    "cylinder_mesh",
+    "SCAN",
+]
+
+#: The owner named when the geometry refuses a scan parameter.
+SCAN = "ScanSpec"
+
+#: A plotting grid: ``(label, X, Y, Z)`` with ``X, Y, Z`` of one shape ``(n, m)`` [m].
+Mesh = tuple[str, NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
+
+check_range = _check_range
+
+
+class Side(enum.Enum):
+    """The side of a weld a scan runs on (the config's ``scan.side`` words)."""
+
+    ABOVE = "above"
+    BELOW = "below"
+    CCW = "ccw"
+    CW = "cw"
+    PIPE = "pipe"
+    ELBOW = "elbow"
+    RUN = "run"
+    BRANCH = "branch"
+
+
+def check_offsets(v0: float, v1: float, owner: str) -> tuple[float, float]:
+    """``(v0, v1)`` as floats, finite, ``>= 0`` and different, else InputError naming ``owner``."""
+    v0, v1 = float(v0), float(v1)
+    if not (math.isfinite(v0) and math.isfinite(v1) and v0 >= 0.0 and v1 >= 0.0 and v0 != v1):
+        raise InputError(
+            f"{owner} needs finite offsets v0, v1 >= 0 with v0 != v1, got {v0!r}, {v1!r}"
+        )
+    return v0, v1
+
+
+@dataclass(frozen=True)
+class AffineOffset:
+    """``v = v_start + scale (p - p_start)``."""
+
+    v_start: float
+    scale: float
+    p_start: float
+
+    def __call__(self, p: ArrayLike) -> NDArray[np.float64]:
+        return self.v_start + self.scale * (np.asarray(p, dtype=float) - self.p_start)
+
+
+@dataclass(frozen=True)
+class ArcOffset:
+    """``v = v_start + arc length of the curve from its interval start to p``."""
+
+    curve: Curve
+    v_start: float
+
+    def __call__(self, p: ArrayLike) -> NDArray[np.float64]:
+        p = np.asarray(p, dtype=float)
+        a = self.curve.interval[0]
+        s = np.asarray(arc_length(self.curve, np.full_like(p, a), p), dtype=float)
+        return self.v_start + s
+
+
+@dataclass(frozen=True)
+class FlippedOffset:
+    """The offset map of a reversed curve: ``v(p) = v_fwd(a + b - p)``."""
+
+    forward: Callable[[ArrayLike], NDArray[np.float64]]
+    a: float
+    b: float
+
+    def __call__(self, p: ArrayLike) -> NDArray[np.float64]:
+        return self.forward(self.a + self.b - np.asarray(p, dtype=float))
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A sweep curve with the map from its parameter to the offset ``v`` from the weld.
+
+    Attributes
+    ----------
+    curve : Curve
+        Runs from offset ``v0`` (at the start of its interval) to ``v1``.
+    foot : float
+        Weld parameter of the sweep's foot.
+    v0, v1 : float [m]
+    offset : callable
+        ``offset(param) -> v`` [m], the distance along the sweep curve from the weld.
+    length : float [m]
+        ``|v1 - v0|``.
+    """
+
+    curve: Curve
+    foot: float
+    v0: float
+    v1: float
+    offset: Callable[[ArrayLike], NDArray[np.float64]]
+
+    @property
+    def length(self) -> float:
+        return abs(self.v1 - self.v0)
+
+
+def oriented(
+    curve: Curve,
+    offset: Callable[[ArrayLike], NDArray[np.float64]],
+    foot: float,
+    v0: float,
+    v1: float,
+) -> Sweep:
+    """``curve`` runs from ``min(v0, v1)`` to ``max``; reverse it if ``v0 > v1``."""
+    if v0 < v1:
+        return Sweep(curve, foot, v0, v1, offset)
+    a, b = curve.interval
+    return Sweep(Reversed(curve), foot, v0, v1, FlippedOffset(offset, a, b))
+
+
+def circle_z(radius: float, z: float, w0: float, w1: float) -> CircleArc:
+    """The horizontal circle of ``radius`` about ``z0`` at height ``z``, azimuths ``[w0, w1]``."""
+    return CircleArc(
+        centre=np.array([0.0, 0.0, z]),
+        radius=radius,
+        e1=np.array([1.0, 0.0, 0.0]),
+        e2=np.array([0.0, 1.0, 0.0]),
+        u0=w0,
+        u1=w1,
+    )
+
+
+def cylinder_mesh(
+    label: str, radius: float, z_lo: float, z_hi: float, n: int = 73, m: int = 9
+) -> Mesh:
+    """A plotting grid of the cylinder of ``radius`` about ``z0`` from ``z_lo`` to ``z_hi``."""
+    a, z = np.meshgrid(np.linspace(0.0, TWO_PI, n), np.linspace(z_lo, z_hi, m), indexing="ij")
+    return (label, radius * np.cos(a), radius * np.sin(a), z)
+
+
+def side_word(side: object) -> object:
+    """The config word of a side (its value), or the object itself, for an error message."""
+    return side.value if isinstance(side, enum.Enum) else side
+
+
+class Weld(abc.ABC):
+    """What every weld type offers (see the module docstring and ``docs/welds.md``).
+
+    Subclasses are frozen dataclasses whose fields are the weld's parameters; they check them
+    in ``__post_init__`` with :mod:`pipescan.validation` (owner: the class name).
+
+    Attributes
+    ----------
+    weld_type : str
+        The config's ``weld.type`` word (the registry's key).
+    sides : tuple of Side
+        The sides a scan may take; the first is the default.
+    """
+
+    weld_type: ClassVar[str]
+    sides: ClassVar[tuple[Side, ...]]
+
+    # -- what each weld type writes ----------------------------------------------------------
+
+    @property
+    @abc.abstractmethod
+    def centreline(self) -> Curve:
+        """The weld centreline; its parameter is the weld parameter ``w``."""
+
+    @abc.abstractmethod
+    def surface(self, side: Side) -> Surface:
+        """The part surface on ``side`` (signed distance, inward normal and its rates)."""
+
+    @abc.abstractmethod
+    def sweep(self, side: Side, foot: float, v0: float, v1: float) -> Sweep:
+        """Sweep curve at weld parameter ``foot`` from offset ``v0`` to ``v1`` [m], with its
+        parameter-to-offset map; ``v0 > v1`` runs back towards the weld."""
+
+    @abc.abstractmethod
+    def offset_curve(self, side: Side, v: float, w0: float, w1: float) -> Curve:
+        """Points at offset ``v`` [m] for weld parameters ``w0 <= w <= w1`` (parameter ``w``)."""
+
+    @abc.abstractmethod
+    def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]:
+        """Grids ``(label, X, Y, Z)`` of the pipes near the weld (``extent`` [m]) for plotting."""
+
+    @abc.abstractmethod
+    def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
+        """Signed distance of points from the part (the pipes as solids), positive outside [m],
+        shape ``points.shape[:-1]``."""
+
+    # -- shared behaviour, overridden where a weld type knows more ---------------------------
+
+    @property
+    def closed(self) -> bool:
+        """Whether the weld is a closed loop (weld parameter periodic with period ``2 pi``)."""
+        return True
+
+    @property
+    def default_start(self) -> float:
+        """Weld parameter of the first foot when the scan gives no ``start_angle``."""
+        return 0.0
+
+    def max_span(self, start: float) -> float:
+        """Largest scan span from ``start``: one turn [rad], or the rest of the seam [m]."""
+        return TWO_PI
+
+    def check_side(self, side: Side | str) -> Side:
+        """The :class:`Side` named by ``side``; ParameterError on ``ScanSpec.side`` if this
+        weld has no such side."""
+        try:
+            s: Side | None = Side(side)
+        except ValueError:
+            s = None
+        if s is None or s not in self.sides:
+            valid = ", ".join(repr(x.value) for x in self.sides)
+            raise ParameterError(
+                SCAN,
+                "side",
+                side_word(side),
+                f"is not a side of a {self.weld_type} weld (valid sides: {valid})",
+            )
+        return s
+
+    def check_start(self, start: float) -> None:
+        """ParameterError on ``ScanSpec.start_angle`` if ``start`` is not on the weld."""
+        check_number(SCAN, "start_angle", start)
+
+    def check_extent(self, side: Side, v: float, w0: float, w1: float, parameter: str) -> None:
+        """ParameterError on ``ScanSpec.<parameter>`` (``"offset"``, ``"sweep_length"``) if
+        offset ``v`` [m] leaves the part somewhere in ``[w0, w1]``; no limit by default."""
+        self.check_side(side)
+
+    def sweep_curve(self, side: Side, foot: float, v0: float, v1: float) -> Curve:
+        """``sweep(side, foot, v0, v1).curve``."""
+        return self.sweep(side, foot, v0, v1).curve
+
+    def weld_arc_length(self, w0: float, w: ArrayLike) -> NDArray[np.float64]:
+        """Arc length along the centreline from ``w0`` to each ``w``, shape ``w.shape`` [m].
+
+        Integrates between consecutive sorted parameters and sums, so a long batch of
+        parameters costs one short quadrature each; weld types with a closed form override it.
+        """
+        w = np.asarray(w, dtype=float)
+        flat = np.append(w.ravel(), float(w0))
+        order = np.argsort(flat, kind="stable")
+        knots = flat[order]
+        pieces = np.asarray(arc_length(self.centreline, knots[:-1], knots[1:]), dtype=float)
+        cum = np.empty(knots.size)
+        cum[order] = np.concatenate([[0.0], np.cumsum(pieces)])
+        return (cum[:-1] - cum[-1]).reshape(w.shape)
