@@ -1,5 +1,7 @@
 """Benchmark of the arc-length layer: spacing one turn of the paper's branch weld, and inverting
-many arc lengths on one curve, by each method, side by side in one run.
+many arc lengths on one curve, by each method, side by side in one run; then the u(s) inversion
+of a whole meander's segments per sweep, for 100 and 1,000 sweeps side by side (it must grow
+linearly with the number of sweeps).
 
 Run: ``python benchmarks/bench_arclength.py [--repeat R]``. Times are the median of R runs.
 "cold" builds a new curve object every run (the planner's case: one new weld curve per plan, so
@@ -22,7 +24,8 @@ from pipescan.geometry.arclength import (
     parameter_at_arc_length,
     spacing_parameters,
 )
-from pipescan.geometry.curves import CylinderIntersection
+from pipescan.geometry.curves import Curve, CylinderIntersection
+from pipescan.geometry.welds import BranchWeld, Side
 
 CASE = dict(r1=0.3, r2=0.35, z0k=-0.8, gamma=0.0)
 D, N = 0.03, 0.006
@@ -120,6 +123,63 @@ def main() -> None:
     u1 = u0 + 0.1
     t_al = _median_time(lambda: arc_length(warm, u0, u1), max(3, rep // 3))
     print(f"   {t_al * 1e3:8.2f} ms  ({t_al / u0.size * 1e6:.2f} us/interval)")
+
+    sweeps_section(rep)
+
+
+def _meander_curves(n_sweeps: int) -> list[Curve]:
+    """Fresh sweep and index curves of a run-side meander on the paper's weld with ``n_sweeps``
+    feet over one turn (sweeps from c = 10 mm to c + L = 60 mm)."""
+    weld = BranchWeld(**CASE)
+    feet = spacing_parameters(
+        weld.centreline, curve_length(weld.centreline) / n_sweeps, u_start=0.0
+    ).params
+    c, far = 0.01, 0.06
+    curves: list[Curve] = []
+    for k, foot in enumerate(feet):
+        if k:
+            v = far if k % 2 else c
+            curves.append(weld.offset_curve(Side.RUN, v, float(feet[k - 1]), float(foot)))
+        v0, v1 = (c, far) if k % 2 == 0 else (far, c)
+        curves.append(weld.sweep(Side.RUN, float(foot), v0, v1).curve)
+    return curves
+
+
+def _invert_all(curves: list[Curve], targets: int = 50) -> int:
+    """Invert ``targets`` arc lengths on every curve (cold tables); the most Newton iterations."""
+    worst = 0
+    for curve in curves:
+        length = curve.length
+        a = curve.interval[0]
+        parameter_at_arc_length(curve, a, np.linspace(0.0, length, targets))
+        table = curve.arc_table
+        s0 = float(table.s_at(curve, np.asarray(a)))
+        worst = max(worst, table.invert(curve, s0 + np.linspace(0.0, length, targets))[1])
+    return worst
+
+
+def sweeps_section(repeat: int) -> None:
+    print("\n5. u(s) of every segment of a run-side meander (50 targets per segment, the")
+    print("   segment curves built fresh, so their tables are built inside the timing)")
+    print(f"   {'sweeps':>7} {'segments':>9} {'total [ms]':>11} {'per sweep [ms]':>15} {'Newton':>7}")
+    per = {}
+    for n in (100, 1000):
+        reps = max(1, repeat // (3 if n < 1000 else 15))
+        times, worst, segments = [], 0, 0
+        for _ in range(reps):
+            curves = _meander_curves(n)
+            segments = len(curves)
+            t0 = time.perf_counter()
+            for curve in curves:
+                parameter_at_arc_length(
+                    curve, curve.interval[0], np.linspace(0.0, curve.length, 50)
+                )
+            times.append(time.perf_counter() - t0)
+            worst = max(worst, _invert_all(curves[:60]))
+        t = statistics.median(times)
+        per[n] = t / n
+        print(f"   {n:>7d} {segments:>9d} {t * 1e3:>11.1f} {t / n * 1e3:>15.3f} {worst:>7d}")
+    print(f"   per-sweep time, 1000 / 100 sweeps = {per[1000] / per[100]:.2f}   (linear: about 1)")
 
 
 if __name__ == "__main__":
