@@ -43,7 +43,7 @@ def register_weld(cls: W) -> W:
     word = cls.__dict__.get("weld_type")
     if not isinstance(word, str) or not word:
         raise InputError(f"{cls.__name__} needs a class attribute weld_type, a non-empty str")
-    sides = cls.__dict__.get("sides")
+    sides = next((vars(k)["sides"] for k in cls.__mro__ if "sides" in vars(k)), None)
     if not isinstance(sides, tuple) or not sides:
         raise InputError(f"{cls.__name__} needs a class attribute sides, a tuple of Side")
     taken = WELD_TYPES.get(word)
