@@ -161,7 +161,9 @@ def _invert_all(curves: list[Curve], targets: int = 50) -> int:
 def sweeps_section(repeat: int) -> None:
     print("\n5. u(s) of every segment of a run-side meander (50 targets per segment, the")
     print("   segment curves built fresh, so their tables are built inside the timing)")
-    print(f"   {'sweeps':>7} {'segments':>9} {'total [ms]':>11} {'per sweep [ms]':>15} {'Newton':>7}")
+    print(
+        f"   {'sweeps':>7} {'segments':>9} {'total [ms]':>11} {'per sweep [ms]':>15} {'Newton':>7}"
+    )
     per = {}
     for n in (100, 1000):
         reps = max(1, repeat // (3 if n < 1000 else 15))

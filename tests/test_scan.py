@@ -272,7 +272,12 @@ def test_scan_spec_accepts_config_words():
         (CircumferentialWeld(), {"side": Side.RUN}, "ScanSpec.side", "'above', 'below'"),
         (BranchWeld(), {"span": 7.0}, "ScanSpec.span", "one turn"),
         (LongitudinalWeld(), {"span": 0.31}, "ScanSpec.span", "seam"),
-        (LongitudinalWeld(), {"start_angle": -0.1, "span": 0.01}, "ScanSpec.start_angle", "z_start"),
+        (
+            LongitudinalWeld(),
+            {"start_angle": -0.1, "span": 0.01},
+            "ScanSpec.start_angle",
+            "z_start",
+        ),
         (LongitudinalWeld(), {"start_angle": -0.3}, "ScanSpec.start_angle", "z_end"),
         (BranchWeld(), {"sweep_length": 0.2}, "ScanSpec.sweep_length", "side of the run pipe"),
         (BranchWeld(), {"offset": 0.19}, "ScanSpec.offset", "side of the run pipe"),
@@ -289,7 +294,12 @@ def test_scan_spec_accepts_config_words():
             "ScanSpec.offset",
             "bend",
         ),
-        (LongitudinalWeld(), {"sweep_length": 1.0}, "ScanSpec.sweep_length", "half the circumference"),
+        (
+            LongitudinalWeld(),
+            {"sweep_length": 1.0},
+            "ScanSpec.sweep_length",
+            "half the circumference",
+        ),
         (LongitudinalWeld(), {"offset": 1.0, "pattern": "simple"}, "ScanSpec.offset", "half"),
     ],
 )

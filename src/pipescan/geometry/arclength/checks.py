@@ -1,4 +1,4 @@
-"""Argument checks shared by the arc-length functions (they raise InputError naming the argument)."""
+"""Argument checks shared by the arc-length functions (InputError naming the argument)."""
 
 from __future__ import annotations
 

@@ -118,22 +118,31 @@ def arc_length(
         and (closed or (lo.min() >= ia and hi.max() <= ib))
     ):
         return (sign * _table_lengths(curve, lo, hi, closed)).reshape(shape)
+    return (sign * _adaptive_lengths(curve, lo, hi, scale, rtol)).reshape(shape)
+
+
+def _adaptive_lengths(
+    curve: Curve, lo: NDArray[np.float64], hi: NDArray[np.float64], scale: float, rtol: float
+) -> NDArray[np.float64]:
+    """Lengths of the intervals ``lo <= hi``: panels halved until two results agree to ``rtol``
+    (at most 1024 per interval, then the locally adaptive fallback)."""
     m = np.maximum(1, np.ceil((hi - lo) / (scale / 16.0))).astype(np.int64)
     out = np.zeros(lo.size)
     active = np.flatnonzero(hi > lo)
-    if active.size:
-        prev = _gl_ragged(curve, lo[active], hi[active], m[active])
-        while active.size:
-            m[active] *= 2
-            cur = _gl_ragged(curve, lo[active], hi[active], m[active])
-            done = np.abs(cur - prev) <= rtol * np.abs(cur) + 1e-300
-            out[active[done]] = cur[done]
-            giveup = ~done & (m[active] >= _AL_MAX_PANELS)
-            for i in active[giveup]:
-                out[i] = _adaptive_fallback(curve, float(lo[i]), float(hi[i]))
-            keep = ~(done | giveup)
-            active, prev = active[keep], cur[keep]
-    return (sign * out).reshape(shape)
+    if not active.size:
+        return out
+    prev = _gl_ragged(curve, lo[active], hi[active], m[active])
+    while active.size:
+        m[active] *= 2
+        cur = _gl_ragged(curve, lo[active], hi[active], m[active])
+        done = np.abs(cur - prev) <= rtol * np.abs(cur) + 1e-300
+        out[active[done]] = cur[done]
+        giveup = ~done & (m[active] >= _AL_MAX_PANELS)
+        for i in active[giveup]:
+            out[i] = _adaptive_fallback(curve, float(lo[i]), float(hi[i]))
+        keep = ~(done | giveup)
+        active, prev = active[keep], cur[keep]
+    return out
 
 
 def _table_lengths(

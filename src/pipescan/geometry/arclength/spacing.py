@@ -243,8 +243,8 @@ def _approximate_feet(
         assert res is not None  # checked by _check_arguments
         params = _taylor_feet(curve, u_in, u_end, d_used, res)
     if full_turn:
-        return params[params < u_end - tol_u]
-    return np.minimum(params[params <= u_end + tol_u], u_end)
+        return np.asarray(params[params < u_end - tol_u], dtype=float)
+    return np.asarray(np.minimum(params[params <= u_end + tol_u], u_end), dtype=float)
 
 
 def _readonly(a: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -318,6 +318,22 @@ def spacing_parameters(
         params = _exact_feet(curve, u_in, u_end, length, d_used, n_feet, pin_end)
     else:
         params = _approximate_feet(curve, u_in, span_v, d_used, method, res, full_turn)
+    return _measured(curve, params, shift, u_end, d_used, length, full_turn, method, mode, res)
+
+
+def _measured(
+    curve: Curve,
+    params: NDArray[np.float64],
+    shift: float,
+    u_end: float,
+    d_used: float,
+    length: float,
+    full_turn: bool,
+    method: ArcLengthMethod,
+    mode: SpacingMode,
+    res: float | None,
+) -> Spacing:
+    """The :class:`Spacing` of the feet ``params``, their gaps measured by quadrature."""
     gaps = (
         arc_length(curve, params[:-1], params[1:], rtol=1e-13) if params.size > 1 else np.zeros(0)
     )

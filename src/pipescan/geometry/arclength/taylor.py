@@ -94,8 +94,6 @@ def taylor_parameters(
         if np.any(has_rem):
             du = taylor_increment(curve, base[has_rem], rem[has_rem])
             if not np.all(du > 0.0):
-                raise _backwards(
-                    base[has_rem], du, float(rem[has_rem][~(du > 0.0)][0]), resolution
-                )
+                raise _backwards(base[has_rem], du, float(rem[has_rem][~(du > 0.0)][0]), resolution)
             out[has_rem] = base[has_rem] + du
     return out

@@ -80,9 +80,7 @@ class ArcTable:
         """Parameter at arc length ``s`` from ``edges[0]`` (``0 <= s <= length``), same shape."""
         return self.invert(curve, s)[0]
 
-    def invert(
-        self, curve: Curve, s: NDArray[np.float64]
-    ) -> tuple[NDArray[np.float64], int]:
+    def invert(self, curve: Curve, s: NDArray[np.float64]) -> tuple[NDArray[np.float64], int]:
         """``u(s)`` and the number of Newton iterations the slowest target took.
 
         Newton stops where the residual ``|s(u) - s|`` is within its rounding floor: a few ulps

@@ -10,7 +10,6 @@ Paper eq. 19 (branch weld centreline), eq. 27 (run-pipe section).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -150,7 +149,6 @@ class RunPipeSection(Curve):
     def interval(self) -> tuple[float, float]:
         return (float(self.r_start), float(self.r_end))
 
-
     @property
     def nominal_speed(self) -> float:
         return 1.0
@@ -220,7 +218,6 @@ class CylinderSplineCurve(Curve):
     @property
     def interval(self) -> tuple[float, float]:
         return (float(self.nodes[0]), float(self.nodes[-1]))
-
 
     @property
     def nominal_speed(self) -> float:

@@ -7,7 +7,6 @@ length and its inverse are closed-form.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -65,7 +64,6 @@ class Line(Curve):
     def interval(self) -> tuple[float, float]:
         return (0.0, self.length)
 
-
     @property
     def nominal_speed(self) -> float:
         return 1.0
@@ -110,7 +108,6 @@ class AxialLine(Curve):
     @property
     def interval(self) -> tuple[float, float]:
         return (float(self.z0), float(self.z1))
-
 
     @property
     def nominal_speed(self) -> float:
@@ -219,7 +216,6 @@ class ShiftedCurve(Curve):
     @property
     def interval(self) -> tuple[float, float]:
         return (float(self.w0), float(self.w1))
-
 
     @property
     def nominal_speed(self) -> float:

@@ -185,7 +185,6 @@ class TorusOffsetCurve(Curve):
     def interval(self) -> tuple[float, float]:
         return (float(self.w0), float(self.w1))
 
-
     @property
     def nominal_speed(self) -> float:
         return self.torus.tube_radius

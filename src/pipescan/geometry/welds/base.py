@@ -37,7 +37,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import InputError, ParameterError
 from pipescan.geometry.arclength.quadrature import arc_length
-from pipescan.geometry.curves.base import TWO_PI, Z0, Curve, Reversed, _check_range
+from pipescan.geometry.curves.base import TWO_PI, Curve, Reversed, _check_range
 from pipescan.geometry.curves.primitives import CircleArc
 from pipescan.geometry.surfaces import Surface
 from pipescan.validation import check_number

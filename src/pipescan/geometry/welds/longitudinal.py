@@ -64,9 +64,7 @@ class LongitudinalWeld(Weld):
         zs = set_number(self, "z_start")
         ze = set_number(self, "z_end")
         if not zs < ze:
-            raise ParameterError(
-                type(self).__name__, "z_end", ze, f"must be > z_start = {zs!r} m"
-            )
+            raise ParameterError(type(self).__name__, "z_end", ze, f"must be > z_start = {zs!r} m")
 
     @property
     def closed(self) -> bool:
