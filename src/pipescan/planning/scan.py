@@ -223,7 +223,12 @@ def _meander(
     c, length = spec.offset, spec.sweep_length
     far = c + length
     weld.check_extent(side, c, start, start + span, "offset")
-    weld.check_extent(side, far, start, start + span, "sweep_length")
+    try:
+        weld.check_extent(side, far, start, start + span, "sweep_length")
+    except ParameterError as exc:  # name the sweep length as given, beside the offset
+        raise ParameterError(
+            "ScanSpec", "sweep_length", length, f"with the offset {c!r} m, {exc.rule}"
+        ) from None
     spacing = _spacing(weld, spec, start, span)
     feet = np.array(spacing.params, dtype=float)
     if weld.closed and full_turn and feet.size > 1:

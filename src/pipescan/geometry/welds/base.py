@@ -269,7 +269,7 @@ class Weld(abc.ABC):
                 SCAN,
                 "side",
                 side_word(side),
-                f"is not a side of a {self.weld_type} weld (valid sides: {valid})",
+                f"must be a side of a {self.weld_type} weld (valid sides: {valid})",
             )
         return s
 
