@@ -22,7 +22,7 @@ from test_welds import (
     weld_point,
 )
 
-from pipescan.errors import ConfigError, ParameterError
+from pipescan.errors import ParameterError
 from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
 from pipescan.geometry.welds import (
     BranchWeld,
