@@ -155,10 +155,10 @@ def test_limits_accept_arrays_and_store_tuples():
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"a1": float("nan")}, r"design\.a1 = nan: must be finite"),
-        ({"zk": float("inf")}, r"design\.zk = inf: must be finite"),
-        ({"a4": "long"}, r"design\.a4 = 'long': must be a finite number"),
-        ({"phik": True}, r"design\.phik = True: must be a finite number, not a bool"),
+        ({"a1": float("nan")}, r"Design\.a1 = nan: must be a finite number"),
+        ({"zk": float("inf")}, r"Design\.zk = inf: must be a finite number"),
+        ({"a4": "long"}, r"Design\.a4 = 'long': must be a number"),
+        ({"phik": True}, r"Design\.phik = True: must be a number"),
     ],
 )
 def test_design_rejects_bad_fields(kwargs, match):
@@ -169,16 +169,18 @@ def test_design_rejects_bad_fields(kwargs, match):
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"velocity": (0.6, 1.0, -1, 1.5)}, r"limits\.velocity\[d3\] = -1\.0: must be > 0"),
-        ({"jerk": (0.0, 1, 1, 1)}, r"limits\.jerk\[theta1\] = 0\.0: must be > 0"),
-        ({"acceleration": (1, 1, 1, float("inf"))}, r"limits\.acceleration\[theta4\] = inf"),
-        ({"velocity": (1, 1, 1)}, r"limits\.velocity = .*must be 4 numbers.*got 3"),
-        ({"velocity": 3.0}, r"limits\.velocity = 3\.0: must be 4 numbers"),
-        ({"position_min": (0, 0, "a", 0)}, r"limits\.position_min\[d3\] = 'a'"),
+        ({"velocity": (0.6, 1.0, -1, 1.5)}, r"JointLimits\.velocity\[2\] = -1: must be > 0"),
+        ({"jerk": (0.0, 1, 1, 1)}, r"JointLimits\.jerk\[0\] = 0\.0: must be > 0"),
+        ({"acceleration": (1, 1, 1, float("inf"))}, r"JointLimits\.acceleration\[3\] = inf"),
+        (
+            {"velocity": (1, 1, 1)},
+            r"JointLimits\.velocity = .*must be a list of 4 joint values.*got 3",
+        ),
+        ({"velocity": 3.0}, r"JointLimits\.velocity = 3\.0: must be a list of 4 joint values"),
+        ({"position_min": (0, 0, "a", 0)}, r"JointLimits\.position_min\[2\] = 'a'"),
         (
             {"position_min": (-1, 5.1, 0, -1)},
-            r"limits\.position_min\[theta2\] = 5\.1, limits\.position_max\[theta2\] = 5\.1: "
-            r"position_min must be < position_max",
+            r"JointLimits\.position_min\[1\] = 5\.1: must be < position_max\[1\] = 5\.1",
         ),
     ],
 )
@@ -612,12 +614,12 @@ def test_tolerance_is_named_and_adjustable():
         (
             lambda d: inverse(d, [0.5, 0, 0, 0], singular_tol=-1.0),
             InputError,
-            r"singular_tol = -1\.0: must be >= 0",
+            r"singular_tol = -1\.0: must be a finite number >= 0",
         ),
         (
             lambda d: inverse(d, [[0.5, 0, 0, 0]] * 3, near=np.zeros((2, 4))),
             InputError,
-            r"near: shape \(2, 4\) does not broadcast to the pose shape \(3, 4\)",
+            r"near: must broadcast to the pose shape \(3, 4\), got shape \(2, 4\)",
         ),
         (
             lambda d: inverse(d, [0.5, 0, 0, 0], near=[0, 0]),

@@ -209,13 +209,13 @@ def test_singular_configurations_refuse_the_inverse_maps():
         (lambda d: jacobian_dot(d, [0, 1, 0.3, 0], [0, 0, np.nan, 0]), r"dq = .*d3 is nan"),
         (
             lambda d: task_velocity(d, np.zeros((3, 4)), np.zeros((2, 4))),
-            r"q of shape \(3, 4\) and dq of shape \(2, 4\) do not broadcast",
+            r"dq: must broadcast against q of shape \(3, 4\), got shape \(2, 4\)",
         ),
         (lambda d: task_acceleration(d, [0, 1, 0.3, 0], [0] * 4, [0] * 5), r"ddq: must have shape"),
         (lambda d: joint_velocity(d, [0, 1, 0.3, 0], [0, 0, 0, np.inf]), r"dx = .*phi is inf"),
         (
             lambda d: joint_velocity(d, [0, 1, 0.3, 0], [0] * 4, singular_tol=float("nan")),
-            r"singular_tol = nan: must be finite",
+            r"singular_tol = nan: must be a finite number",
         ),
         (lambda d: joint_acceleration(d, [0, 1, 0.3, 0], [0] * 4, None, [1]), r"ddx: must have"),
     ],

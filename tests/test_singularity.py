@@ -218,7 +218,7 @@ def test_batch_equals_loop(shape):
         (lambda d: distance_to_type1(d, [0, 0]), r"x: must have shape \(\.\.\., 4\)"),
         (lambda d: distance_to_type2(d, [0, 0, 0]), r"x: must have shape \(\.\.\., 4\)"),
         (lambda d: type2_circle(d, 0.0, n=2), r"n = 2: must be an integer >= 3"),
-        (lambda d: type2_circle(d, float("nan")), r"phi = nan: must be finite"),
+        (lambda d: type2_circle(d, float("nan")), r"phi = nan: must be a finite number"),
         (lambda d: type1_cylinder(d, z_range=(1.0, 0.0)), r"z_range = \(1\.0, 0\.0\): must be"),
         (lambda d: type1_cylinder(d, n=10.5), r"n = 10\.5: must be an integer"),
     ],

@@ -143,10 +143,13 @@ def test_link_points_end_at_forward_and_batch_equals_loop():
 @pytest.mark.parametrize(
     ("q", "match"),
     [
-        (np.zeros(3), r"q: expected shape \(\.\.\., 4\)"),
-        (np.zeros((2, 5)), r"q: expected shape"),
-        (5.0, r"q: expected shape"),
-        (np.array([0.0, np.nan, 0.3, 0.0]), r"q: sample \(1,\) is nan, must be finite"),
+        (np.zeros(3), r"q: must have shape \(\.\.\., 4\)"),
+        (np.zeros((2, 5)), r"q: must have shape"),
+        (5.0, r"q: must have shape"),
+        (
+            np.array([0.0, np.nan, 0.3, 0.0]),
+            r"q = .*: component theta2 is nan; every value must be finite",
+        ),
     ],
 )
 def test_bad_q(q, match):
@@ -156,16 +159,16 @@ def test_bad_q(q, match):
 
 def test_bad_urdf_arguments():
     m = Manipulator.default()
-    with pytest.raises(InputError, match=r"name: '' must be a non-empty robot name"):
+    with pytest.raises(InputError, match=r"name = '': must be a non-empty robot name"):
         urdf_from_design(m.design, m.limits, name="")
-    with pytest.raises(InputError, match=r"effort\[2\]: -1.0 must be finite and >= 0"):
+    with pytest.raises(InputError, match=r"effort\[2\] = -1.0: must be a finite number >= 0"):
         urdf_from_design(m.design, m.limits, effort=(0, 0, -1, 0))
-    with pytest.raises(InputError, match=r"effort: expected 1 or 4 values, got 2"):
+    with pytest.raises(InputError, match=r"effort: must be 1 or 4 values, got 2"):
         urdf_from_design(m.design, m.limits, effort=(1, 2))
     bad = SimpleNamespace(
         **{**vars(SimpleNamespace(a1=0.45, a4=0.1, xk=0.05, yk=0, zk=0.02)), "phik": math.inf}
     )
-    with pytest.raises(InputError, match=r"design.phik: inf must be finite"):
+    with pytest.raises(InputError, match=r"Design\.phik = inf: must be a finite number"):
         urdf_from_design(bad, m.limits)
 
 

@@ -1,26 +1,27 @@
-"""A URDF model of the RRPR manipulator, and the kinematic chain behind it and the pictures.
+"""A URDF model of the RRPR manipulator, written from its design and joint limits.
 
-The chain that reproduces the direct geometric model of ``spec/KINEMATICS.md`` exactly is::
+The URDF has one joint per joint coordinate (named ``theta1``, ``theta2``, ``d3``, ``theta4``,
+in that order) along the chain of :mod:`pipescan.kinematics.chain`::
 
     Rz(theta1) Tx(a1) Ry(theta2) Tz(d3) Ry(theta4) Tx(a4 + xk) Ty(zk) Tz(-yk) Ry(phik)
 
-Its final frame is the transducer frame ``R = Rz(theta1) Ry(phi)`` at the transducer point. The
-URDF written here has one joint per joint coordinate (named ``theta1``, ``theta2``, ``d3``,
-``theta4``, in that order) and a fixed joint to a frame named ``transducer``. The same chain,
-evaluated by :func:`chain_transforms` and :func:`link_points`, draws the manipulator in the
-pictures, so what is drawn and what is exported are one model.
+and a fixed joint to a frame named ``transducer``, the transducer frame ``Rz(theta1) Ry(phi)``
+at the transducer point. The pictures draw the arm from the same chain, so what is drawn and
+what is exported are one model.
 
 URDF limits carry position and velocity only: URDF has no acceleration or jerk limits, so those
-of :class:`~pipescan.kinematics.manipulator.JointLimits` are not written (MoveIt users put
-them in their
+of :class:`~pipescan.kinematics.JointLimits` are not written (MoveIt users put them in their
 ``joint_limits.yaml``). pipescan does not model forces: the required ``effort`` attribute is
 written as given by the caller (0 by default, meaning "not modelled"). Links have simple visual
 geometry (boxes and cylinders) so the model shows in RViz; there are no inertials or collision
 shapes.
 
+:func:`chain_transforms` and :func:`link_points` now live in :mod:`pipescan.kinematics.chain`;
+they are re-exported here for the callers that import them from this module.
+
 References
 ----------
-The direct geometric model of the paper (its eqs. 1-3), as restated in ``spec/KINEMATICS.md``.
+Paper section 2, direct geometric model.
 """
 
 from __future__ import annotations
@@ -29,16 +30,16 @@ import math
 import os
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import InputError
 from pipescan.io.export import atomic_write_text
-
-if TYPE_CHECKING:  # pragma: no cover - import only for the type checker
-    from pipescan.kinematics.manipulator import Design, JointLimits, Manipulator
+from pipescan.kinematics.chain import chain_transforms, link_points
+from pipescan.kinematics.design import JOINT_NAMES, Design, JointLimits
+from pipescan.kinematics.manipulator import Manipulator
+from pipescan.validation import check_number
 
 __all__ = [
     "JOINT_NAMES",
@@ -49,122 +50,26 @@ __all__ = [
     "write_urdf",
 ]
 
-#: Joint names in the URDF, in joint-coordinate order ``(theta1, theta2, d3, theta4)``.
-JOINT_NAMES: tuple[str, str, str, str] = ("theta1", "theta2", "d3", "theta4")
 #: Name of the URDF frame at the transducer point, with axes ``Rz(theta1) Ry(phi)``.
 TRANSDUCER_FRAME = "transducer"
 
-# Indices into the cumulative frames of chain_transforms (after each elementary step):
-# 0 Rz(theta1), 1 Tx(a1), 2 Ry(theta2), 3 Tz(d3), 4 Ry(theta4), 5 Tx(a4+xk), 6 Ty(zk),
-# 7 Tz(-yk), 8 Ry(phik).
-_POINT_STEPS = (0, 1, 3, 5, 6, 7)
-
-
-def _check_q(q: ArrayLike) -> NDArray[np.float64]:
-    arr = np.asarray(q, dtype=np.float64)
-    if arr.ndim < 1 or arr.shape[-1] != 4:
-        raise InputError(f"q: expected shape (..., 4), got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        bad = np.argwhere(~np.isfinite(arr))[0]
-        raise InputError(
-            f"q: sample {tuple(int(i) for i in bad)} is {arr[tuple(bad)]}, must be finite"
-        )
-    return arr
-
-
-def _rot(axis: str, angle: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Homogeneous rotations about ``axis`` ("y" or "z"), shape (..., 4, 4)."""
-    c, s = np.cos(angle), np.sin(angle)
-    out = np.zeros(angle.shape + (4, 4))
-    out[..., 3, 3] = 1.0
-    if axis == "z":
-        out[..., 0, 0], out[..., 0, 1], out[..., 1, 0], out[..., 1, 1] = c, -s, s, c
-        out[..., 2, 2] = 1.0
-    else:  # "y"
-        out[..., 0, 0], out[..., 0, 2], out[..., 2, 0], out[..., 2, 2] = c, s, -s, c
-        out[..., 1, 1] = 1.0
-    return out
-
-
-def _trans(axis: int, dist: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Homogeneous translations along coordinate ``axis`` (0, 1, 2), shape (..., 4, 4)."""
-    out = np.broadcast_to(np.eye(4), dist.shape + (4, 4)).copy()
-    out[..., axis, 3] = dist
-    return out
-
-
-def chain_transforms(design: Design, q: ArrayLike) -> NDArray[np.float64]:
-    """Cumulative frames of the manipulator's chain, base to transducer.
-
-    Parameters
-    ----------
-    design : Design
-        Design parameters ``a1, a4, xk, yk, zk, phik`` [m, rad].
-    q : array_like, shape (..., 4)
-        Joint coordinates ``(theta1, theta2, d3, theta4)`` [rad, rad, m, rad].
-
-    Returns
-    -------
-    ndarray, shape (..., 9, 4, 4)
-        Base-frame poses after each elementary step of ``Rz(theta1) Tx(a1) Ry(theta2) Tz(d3)
-        Ry(theta4) Tx(a4 + xk) Ty(zk) Tz(-yk) Ry(phik)``; the last is the transducer frame.
-
-    Raises
-    ------
-    InputError
-        If ``q`` does not have shape (..., 4) or is not finite.
-
-    References
-    ----------
-    Direct geometric model, paper eqs. 1-3 (``spec/KINEMATICS.md``).
-    """
-    qa = _check_q(q)
-    shape = qa.shape[:-1]
-    const = np.ones(shape)
-    steps = (
-        _rot("z", qa[..., 0]),
-        _trans(0, design.a1 * const),
-        _rot("y", qa[..., 1]),
-        _trans(2, qa[..., 2]),
-        _rot("y", qa[..., 3]),
-        _trans(0, (design.a4 + design.xk) * const),
-        _trans(1, design.zk * const),
-        _trans(2, -design.yk * const),
-        _rot("y", design.phik * const),
-    )
-    frames = np.empty(shape + (len(steps), 4, 4))
-    acc = steps[0]
-    frames[..., 0, :, :] = acc
-    for i, step in enumerate(steps[1:], start=1):  # nine fixed steps, each batched
-        acc = acc @ step
-        frames[..., i, :, :] = acc
-    return frames
-
-
-def link_points(design: Design, q: ArrayLike) -> NDArray[np.float64]:
-    """Points to draw the manipulator as a polyline, base axis to transducer point.
-
-    Parameters
-    ----------
-    design : Design
-        Design parameters [m, rad].
-    q : array_like, shape (..., 4)
-        Joint coordinates [rad, rad, m, rad].
-
-    Returns
-    -------
-    ndarray, shape (..., 6, 3)
-        Base-frame points [m]: the base origin on the pipe axis, joint 2 (at radius ``a1``),
-        joint 4 (the wrist, ``d3`` along the slide), then the ends of the offsets ``a4 + xk``,
-        ``zk`` and ``-yk``; the last point is the transducer point ``forward(q)[:3]``.
-
-    Raises
-    ------
-    InputError
-        If ``q`` does not have shape (..., 4) or is not finite.
-    """
-    frames = chain_transforms(design, q)
-    return frames[..., :3, 3][..., list(_POINT_STEPS), :]
+_DESIGN_FIELDS = ("a1", "a4", "xk", "yk", "zk", "phik")
+_MATERIALS = (
+    ("clamp", (0.55, 0.55, 0.6, 0.6)),
+    ("arm", (0.15, 0.35, 0.75, 1.0)),
+    ("joint", (0.9, 0.55, 0.1, 1.0)),
+    ("ram", (0.7, 0.7, 0.72, 1.0)),
+    ("probe", (0.8, 0.1, 0.1, 1.0)),
+)
+_LINKS = ("base_link", "link1", "link2", "link3", "link4", TRANSDUCER_FRAME)
+_HEADER = (
+    '<?xml version="1.0" encoding="utf-8"?>\n'
+    "<!-- Written by pipescan. Joint order theta1, theta2, d3, theta4 [rad, rad, m, rad].\n"
+    "     Chain: Rz(theta1) Tx(a1) Ry(theta2) Tz(d3) Ry(theta4)\n"
+    "            Tx(a4+xk) Ty(zk) Tz(-yk) Ry(phik).\n"
+    "     Limits: position and velocity only (URDF has no acceleration or jerk limits);\n"
+    "     effort is not modelled by pipescan. -->\n"
+)
 
 
 def _fmt(x: float) -> str:
@@ -179,6 +84,51 @@ def _fmt_size(x: float) -> str:
 
 def _vec(*xs: float) -> str:
     return " ".join(_fmt(x) for x in xs)
+
+
+@dataclass(frozen=True)
+class _Values:
+    """The checked numbers the URDF is written from."""
+
+    design: dict[str, float]
+    lower: tuple[float, ...]
+    upper: tuple[float, ...]
+    velocity: tuple[float, ...]
+    effort: tuple[float, ...]
+
+
+def _effort(effort: float | Sequence[float]) -> tuple[float, ...]:
+    """One effort limit per joint from a single value or four [N m or N]."""
+    if isinstance(effort, Sequence) or np.ndim(effort) > 0:
+        values = [float(e) for e in np.ravel(np.asarray(effort, dtype=float))]
+    else:
+        values = [float(effort)] * 4
+    if len(values) != 4:
+        raise InputError(f"effort: must be 1 or 4 values, got {len(values)}")
+    for i, e in enumerate(values):
+        if not (math.isfinite(e) and e >= 0):
+            raise InputError(f"effort[{i}] = {e!r}: must be a finite number >= 0")
+    return tuple(values)
+
+
+def _values(
+    design: Design, limits: JointLimits, name: str, effort: float | Sequence[float]
+) -> _Values:
+    """Check what the URDF is written from: every number finite, the name not empty."""
+    if not name or not name.strip():
+        raise InputError(f"name = {name!r}: must be a non-empty robot name")
+    d = {k: check_number("Design", k, getattr(design, k)) for k in _DESIGN_FIELDS}
+
+    def joints(field: str, values: Sequence[float]) -> tuple[float, ...]:
+        return tuple(check_number("JointLimits", field, v, index=i) for i, v in enumerate(values))
+
+    return _Values(
+        design=d,
+        lower=joints("position_min", limits.position_min),
+        upper=joints("position_max", limits.position_max),
+        velocity=joints("velocity", limits.velocity),
+        effort=_effort(effort),
+    )
 
 
 def _add_visual(
@@ -199,11 +149,68 @@ def _add_visual(
     ET.SubElement(visual, "material", name=material)
 
 
-def _check_finite(name: str, value: float) -> float:
-    v = float(value)
-    if not math.isfinite(v):
-        raise InputError(f"{name}: {v} must be finite")
-    return v
+def _add_links(robot: ET.Element, v: _Values) -> None:
+    """The links with their visual geometry, sized to the arm so that any design looks right."""
+    a1 = v.design["a1"]
+    w = max(0.01, 0.08 * abs(a1))  # link thickness [m]
+    wrist = v.design["a4"] + v.design["xk"]
+    stroke = max(abs(v.upper[2]), abs(v.lower[2]), w)
+    half_pi = math.pi / 2
+    links = {n: ET.SubElement(robot, "link", name=n) for n in _LINKS}
+    # base: the clamp ring (a flat disc about the pipe axis z0)
+    _add_visual(links["base_link"], "cylinder", (abs(a1) + w, w / 2), (0, 0, 0), (0, 0, 0), "clamp")
+    # link1: the arm from the pipe axis out to joint 2 along x1
+    _add_visual(links["link1"], "box", (abs(a1), w, w), (a1 / 2, 0, 0), (0, 0, 0), "arm")
+    # link2: joint 2 (axis y) and the slide housing
+    _add_visual(links["link2"], "cylinder", (0.6 * w, 1.5 * w), (0, 0, 0), (half_pi, 0, 0), "joint")
+    _add_visual(links["link2"], "box", (1.2 * w, 1.2 * w, 2.0 * w), (0, 0, 0), (0, 0, 0), "arm")
+    # link3: the ram, ending at joint 4; it reaches back through the housing over the stroke
+    _add_visual(
+        links["link3"], "cylinder", (0.3 * w, stroke), (0, 0, -stroke / 2), (0, 0, 0), "ram"
+    )
+    # link4: joint 4 (axis y) and the probe holder out to the transducer offsets
+    _add_visual(links["link4"], "cylinder", (0.5 * w, 1.2 * w), (0, 0, 0), (half_pi, 0, 0), "joint")
+    if abs(wrist) > 0:
+        _add_visual(
+            links["link4"], "box", (abs(wrist), 0.6 * w, 0.6 * w), (wrist / 2, 0, 0), (0, 0, 0),
+            "arm",
+        )  # fmt: skip
+    # transducer: the probe body behind the contact point, along the probe axis x_e
+    _add_visual(
+        links[TRANSDUCER_FRAME], "cylinder", (0.35 * w, w), (-w / 2, 0, 0), (0, half_pi, 0), "probe"
+    )
+
+
+def _add_joints(robot: ET.Element, v: _Values) -> None:
+    """The four joints of the chain with their limits, and the fixed transducer mount."""
+    d = v.design
+    joints = (
+        ("revolute", "base_link", "link1", (0, 0, 0), "0 0 1"),
+        ("revolute", "link1", "link2", (d["a1"], 0, 0), "0 1 0"),
+        ("prismatic", "link2", "link3", (0, 0, 0), "0 0 1"),
+        ("revolute", "link3", "link4", (0, 0, 0), "0 1 0"),
+    )
+    for i, (jname, (jtype, parent, child, xyz, axis)) in enumerate(
+        zip(JOINT_NAMES, joints, strict=True)
+    ):
+        joint = ET.SubElement(robot, "joint", name=jname, type=jtype)
+        ET.SubElement(joint, "parent", link=parent)
+        ET.SubElement(joint, "child", link=child)
+        ET.SubElement(joint, "origin", xyz=_vec(*xyz), rpy="0 0 0")
+        ET.SubElement(joint, "axis", xyz=axis)
+        ET.SubElement(
+            joint,
+            "limit",
+            lower=_fmt(v.lower[i]),
+            upper=_fmt(v.upper[i]),
+            velocity=_fmt(v.velocity[i]),
+            effort=_fmt(v.effort[i]),
+        )
+    mount = ET.SubElement(robot, "joint", name="transducer_mount", type="fixed")
+    ET.SubElement(mount, "parent", link="link4")
+    ET.SubElement(mount, "child", link=TRANSDUCER_FRAME)
+    wrist = d["a4"] + d["xk"]
+    ET.SubElement(mount, "origin", xyz=_vec(wrist, d["zk"], -d["yk"]), rpy=_vec(0, d["phik"], 0))
 
 
 def urdf_from_design(
@@ -240,116 +247,23 @@ def urdf_from_design(
     Raises
     ------
     InputError
-        If ``name`` is empty or a design, limit or effort value is not finite (or effort < 0).
+        If ``name`` is empty, or an effort value is not finite or < 0.
+    ParameterError
+        If a design or limit value is not finite (``Design.phik = inf: ...``).
 
     References
     ----------
-    Direct geometric model, paper eqs. 1-3 (``spec/KINEMATICS.md``).
+    Paper section 2, direct geometric model.
     """
-    if not name or not name.strip():
-        raise InputError(f"name: {name!r} must be a non-empty robot name")
-    d = {
-        k: _check_finite(f"design.{k}", getattr(design, k))
-        for k in ("a1", "a4", "xk", "yk", "zk", "phik")
-    }
-    lo = [_check_finite(f"limits.position_min[{i}]", v) for i, v in enumerate(limits.position_min)]
-    hi = [_check_finite(f"limits.position_max[{i}]", v) for i, v in enumerate(limits.position_max)]
-    vel = [_check_finite(f"limits.velocity[{i}]", v) for i, v in enumerate(limits.velocity)]
-    if isinstance(effort, Sequence) or np.ndim(effort) > 0:
-        eff_seq = [float(e) for e in np.ravel(np.asarray(effort, dtype=float))]
-    else:
-        eff_seq = [float(effort)] * 4
-    if len(eff_seq) != 4:
-        raise InputError(f"effort: expected 1 or 4 values, got {len(eff_seq)}")
-    for i, e in enumerate(eff_seq):
-        if not (math.isfinite(e) and e >= 0):
-            raise InputError(f"effort[{i}]: {e} must be finite and >= 0")
-
-    # Visual sizes scale with the arm so that the model looks right for any design.
-    w = max(0.01, 0.08 * abs(d["a1"]))  # link thickness [m]
-    wrist = d["a4"] + d["xk"]
-    stroke = max(abs(hi[2]), abs(lo[2]), w)
-
+    values = _values(design, limits, name, effort)
     robot = ET.Element("robot", name=name)
-    for mat, rgba in (
-        ("clamp", (0.55, 0.55, 0.6, 0.6)),
-        ("arm", (0.15, 0.35, 0.75, 1.0)),
-        ("joint", (0.9, 0.55, 0.1, 1.0)),
-        ("ram", (0.7, 0.7, 0.72, 1.0)),
-        ("probe", (0.8, 0.1, 0.1, 1.0)),
-    ):
+    for mat, rgba in _MATERIALS:
         m = ET.SubElement(robot, "material", name=mat)
         ET.SubElement(m, "color", rgba=_vec(*rgba))
-
-    half_pi = math.pi / 2
-    links = {
-        n: ET.SubElement(robot, "link", name=n)
-        for n in ("base_link", "link1", "link2", "link3", "link4", TRANSDUCER_FRAME)
-    }
-    # base: the clamp ring (a flat disc about the pipe axis z0)
-    _add_visual(
-        links["base_link"], "cylinder", (abs(d["a1"]) + w, w / 2), (0, 0, 0), (0, 0, 0), "clamp"
-    )
-    # link1: the arm from the pipe axis out to joint 2 along x1
-    _add_visual(links["link1"], "box", (abs(d["a1"]), w, w), (d["a1"] / 2, 0, 0), (0, 0, 0), "arm")
-    # link2: joint 2 (axis y) and the slide housing
-    _add_visual(links["link2"], "cylinder", (0.6 * w, 1.5 * w), (0, 0, 0), (half_pi, 0, 0), "joint")
-    _add_visual(links["link2"], "box", (1.2 * w, 1.2 * w, 2.0 * w), (0, 0, 0), (0, 0, 0), "arm")
-    # link3: the ram, ending at joint 4; it reaches back through the housing over the stroke
-    _add_visual(
-        links["link3"], "cylinder", (0.3 * w, stroke), (0, 0, -stroke / 2), (0, 0, 0), "ram"
-    )
-    # link4: joint 4 (axis y) and the probe holder out to the transducer offsets
-    _add_visual(links["link4"], "cylinder", (0.5 * w, 1.2 * w), (0, 0, 0), (half_pi, 0, 0), "joint")
-    if abs(wrist) > 0:
-        _add_visual(
-            links["link4"],
-            "box",
-            (abs(wrist), 0.6 * w, 0.6 * w),
-            (wrist / 2, 0, 0),
-            (0, 0, 0),
-            "arm",
-        )
-    # transducer: the probe body behind the contact point, along the probe axis x_e
-    _add_visual(
-        links[TRANSDUCER_FRAME], "cylinder", (0.35 * w, w), (-w / 2, 0, 0), (0, half_pi, 0), "probe"
-    )
-
-    joints = (
-        ("theta1", "revolute", "base_link", "link1", (0, 0, 0), "0 0 1"),
-        ("theta2", "revolute", "link1", "link2", (d["a1"], 0, 0), "0 1 0"),
-        ("d3", "prismatic", "link2", "link3", (0, 0, 0), "0 0 1"),
-        ("theta4", "revolute", "link3", "link4", (0, 0, 0), "0 1 0"),
-    )
-    for i, (jname, jtype, parent, child, xyz, axis) in enumerate(joints):
-        joint = ET.SubElement(robot, "joint", name=jname, type=jtype)
-        ET.SubElement(joint, "parent", link=parent)
-        ET.SubElement(joint, "child", link=child)
-        ET.SubElement(joint, "origin", xyz=_vec(*xyz), rpy="0 0 0")
-        ET.SubElement(joint, "axis", xyz=axis)
-        ET.SubElement(
-            joint,
-            "limit",
-            lower=_fmt(lo[i]),
-            upper=_fmt(hi[i]),
-            velocity=_fmt(vel[i]),
-            effort=_fmt(eff_seq[i]),
-        )
-    mount = ET.SubElement(robot, "joint", name="transducer_mount", type="fixed")
-    ET.SubElement(mount, "parent", link="link4")
-    ET.SubElement(mount, "child", link=TRANSDUCER_FRAME)
-    ET.SubElement(mount, "origin", xyz=_vec(wrist, d["zk"], -d["yk"]), rpy=_vec(0, d["phik"], 0))
-
+    _add_links(robot, values)
+    _add_joints(robot, values)
     ET.indent(robot, space="  ")
-    header = (
-        '<?xml version="1.0" encoding="utf-8"?>\n'
-        "<!-- Written by pipescan. Joint order theta1, theta2, d3, theta4 [rad, rad, m, rad].\n"
-        "     Chain: Rz(theta1) Tx(a1) Ry(theta2) Tz(d3) Ry(theta4)\n"
-        "            Tx(a4+xk) Ty(zk) Tz(-yk) Ry(phik).\n"
-        "     Limits: position and velocity only (URDF has no acceleration or jerk limits);\n"
-        "     effort is not modelled by pipescan. -->\n"
-    )
-    return header + ET.tostring(robot, encoding="unicode") + "\n"
+    return _HEADER + ET.tostring(robot, encoding="unicode") + "\n"
 
 
 def write_urdf(

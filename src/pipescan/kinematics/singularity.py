@@ -12,9 +12,11 @@ Joint-space margins are ``|d3|`` and ``|rho|`` [m]; task-space distances are Euc
 distances [m] from the transducer point to the cylinder and to the circle of its own ``phi``.
 A configuration is exactly singular when a margin is ``<= tol`` (default 1e-9 m).
 
+The varieties and margins are described in ``docs/kinematics.md``.
+
 References
 ----------
-Paper eqs. 15-18; ``spec/KINEMATICS.md``, section "Singularities".
+Paper eqs. 15-18.
 """
 
 from __future__ import annotations
@@ -26,13 +28,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import InputError
-from pipescan.kinematics.manipulator import (
-    DEFAULT_SINGULAR_TOL,
-    JOINT_NAMES,
-    TASK_NAMES,
-    Design,
-    _as_batch,
-)
+from pipescan.kinematics._batch import FloatArray, as_batch, check_finite, check_tolerance
+from pipescan.kinematics.design import DEFAULT_SINGULAR_TOL, JOINT_NAMES, TASK_NAMES, Design
+from pipescan.kinematics.forward import rho
 
 __all__ = [
     "SingularityType",
@@ -47,9 +45,6 @@ __all__ = [
     "type2_circle_geometry",
 ]
 
-FloatArray = NDArray[np.float64]
-
-
 class SingularityType(IntEnum):
     """Kind of singularity of a configuration (bit 1: type 1, bit 2: type 2)."""
 
@@ -59,29 +54,6 @@ class SingularityType(IntEnum):
     TYPE2 = 2
     """``d3 = 0``: the prismatic joint is fully retracted."""
     BOTH = 3
-
-
-def rho(design: Design, q: ArrayLike) -> FloatArray:
-    """Radial coordinate ``rho`` of the transducer point's projection in the arm plane.
-
-    Parameters
-    ----------
-    design : Design
-    q : array_like, shape (..., 4) [rad, rad, m, rad]
-
-    Returns
-    -------
-    rho : ndarray, shape (...) [m]
-        ``a1 + d3 sin(theta2) + (xk + a4) cos(g) - yk sin(g)``, ``g = theta2 + theta4``.
-
-    References
-    ----------
-    Paper eq. 15; ``spec/KINEMATICS.md``.
-    """
-    qa = _as_batch("q", q, JOINT_NAMES)
-    t2, d3 = qa[..., 1], qa[..., 2]
-    g = t2 + qa[..., 3]
-    return design.a1 + d3 * np.sin(t2) + (design.xk + design.a4) * np.cos(g) - design.yk * np.sin(g)
 
 
 def det_jacobian(design: Design, q: ArrayLike) -> FloatArray:
@@ -98,9 +70,9 @@ def det_jacobian(design: Design, q: ArrayLike) -> FloatArray:
 
     References
     ----------
-    Paper eq. 16; ``spec/KINEMATICS.md``.
+    Paper eq. 16.
     """
-    qa = _as_batch("q", q, JOINT_NAMES)
+    qa = as_batch("q", q, JOINT_NAMES)
     return -qa[..., 2] * rho(design, qa)
 
 
@@ -119,7 +91,7 @@ def joint_margins(design: Design, q: ArrayLike) -> tuple[FloatArray, FloatArray]
     rho_margin : ndarray, shape (...) [m]
         ``|rho|`` (type 1).
     """
-    qa = _as_batch("q", q, JOINT_NAMES)
+    qa = as_batch("q", q, JOINT_NAMES)
     return np.abs(qa[..., 2]), np.abs(rho(design, qa))
 
 
@@ -141,12 +113,7 @@ def classify(
     shape ``(...)`` whose values are :class:`SingularityType` codes (compare them with the
     members, e.g. ``classify(d, q) == SingularityType.TYPE1``).
     """
-    try:
-        tol_f = float(tol)
-    except (TypeError, ValueError):
-        tol_f = math.nan
-    if not (math.isfinite(tol_f) and tol_f >= 0.0):
-        raise InputError(f"tol = {tol!r}: must be a finite number >= 0 [m]")
+    tol_f = check_tolerance("tol", tol)
     d3m, rhom = joint_margins(design, q)
     code = (rhom <= tol_f).astype(np.int_) + 2 * (d3m <= tol_f).astype(np.int_)
     if code.ndim == 0:
@@ -159,7 +126,7 @@ def _task(name: str, x: ArrayLike) -> FloatArray:
         shape = np.shape(x)
     except ValueError:
         shape = ()
-    return _as_batch(name, x, TASK_NAMES[:3] if shape[-1:] == (3,) else TASK_NAMES)
+    return as_batch(name, x, TASK_NAMES[:3] if shape[-1:] == (3,) else TASK_NAMES)
 
 
 def distance_to_type1(design: Design, x: ArrayLike) -> FloatArray:
@@ -228,7 +195,7 @@ def distance_to_type2(design: Design, x: ArrayLike) -> FloatArray:
     ----------
     Paper eq. 18.
     """
-    xa = _as_batch("x", x, TASK_NAMES)
+    xa = as_batch("x", x, TASK_NAMES)
     radius, height = type2_circle_geometry(design, xa[..., 3])
     return np.hypot(np.hypot(xa[..., 0], xa[..., 1]) - radius, xa[..., 2] - height)
 
@@ -288,9 +255,7 @@ def type2_circle(design: Design, phi: float, n: int = 128) -> FloatArray:
     Paper eq. 18.
     """
     n = _check_n(n, 3)
-    phi_f = float(phi)
-    if not math.isfinite(phi_f):
-        raise InputError(f"phi = {phi!r}: must be finite")
+    phi_f = check_finite("phi", phi)
     radius, height = type2_circle_geometry(design, phi_f)
     theta = np.linspace(0.0, 2.0 * math.pi, n)
     return np.column_stack(
