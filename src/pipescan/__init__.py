@@ -6,11 +6,18 @@ whose trajectory and report are written by :mod:`pipescan.io.export`. The kinema
 patterns in :mod:`pipescan.planning.scan`. Pictures are in :mod:`pipescan.plotting`, imported
 only when used.
 See ``README.md`` and ``docs/`` for the conventions.
+
+``import pipescan`` is cheap: the public names below are loaded from their modules on first
+use (:pep:`562`), so a command that needs only the kinematics never imports the geometry, the
+config layer or their dependencies. ``from pipescan import X``, ``pipescan.X`` and ``dir()``
+work as for eagerly imported names.
 """
 
 from __future__ import annotations
 
+import importlib
 import logging
+from typing import TYPE_CHECKING
 
 from pipescan.errors import (
     ConfigError,
@@ -20,44 +27,49 @@ from pipescan.errors import (
     SingularityError,
     UnreachableError,
 )
-from pipescan.geometry.arclength import (
-    ArcLengthMethod,
-    Spacing,
-    SpacingMode,
-    arc_length,
-    parameter_at_arc_length,
-    spacing_parameters,
-)
-from pipescan.geometry.curves import (
-    CircleArc,
-    Curve,
-    CylinderIntersection,
-    Line,
-    Reversed,
-    RunPipeSection,
-    Torus,
-    TorusCircle,
-)
-from pipescan.geometry.welds import (
-    BranchWeld,
-    CircumferentialWeld,
-    ElbowWeld,
-    LongitudinalWeld,
-    Side,
-)
-from pipescan.io.config import PlanConfig, config_from_dict, config_from_text, load_config
-from pipescan.io.export import write_report_json, write_trajectory_csv
-from pipescan.kinematics.manipulator import BRANCHES, DEFAULT_HOME, Design, JointLimits, Manipulator
-from pipescan.kinematics.singularity import SingularityType, classify
-from pipescan.planning.checks import Report, Violation
-from pipescan.planning.checks_spec import ChecksSpec
-from pipescan.planning.motion_spec import MotionSpec
-from pipescan.planning.planner import Plan, plan_scan
-from pipescan.planning.scan import ScanPath, build_scan
-from pipescan.planning.scan_spec import Pattern, ScanSpec
-from pipescan.planning.segments import PathSegment, SegmentKind
-from pipescan.planning.trajectory import Trajectory
 from pipescan.version import __version__
+
+if TYPE_CHECKING:  # the names as the type checker sees them; at run time they load lazily
+    from pipescan.geometry import (
+        ArcLengthMethod,
+        BranchWeld,
+        CircleArc,
+        CircumferentialWeld,
+        Curve,
+        CylinderIntersection,
+        ElbowWeld,
+        Line,
+        LongitudinalWeld,
+        Reversed,
+        RunPipeSection,
+        Side,
+        Spacing,
+        SpacingMode,
+        Torus,
+        TorusCircle,
+        arc_length,
+        parameter_at_arc_length,
+        spacing_parameters,
+    )
+    from pipescan.io.config import PlanConfig, config_from_dict, config_from_text, load_config
+    from pipescan.io.export import write_report_json, write_trajectory_csv
+    from pipescan.kinematics import (
+        BRANCHES,
+        DEFAULT_HOME,
+        Design,
+        JointLimits,
+        Manipulator,
+        SingularityType,
+        classify,
+    )
+    from pipescan.planning.checks import Report, Violation
+    from pipescan.planning.checks_spec import ChecksSpec
+    from pipescan.planning.motion_spec import MotionSpec
+    from pipescan.planning.planner import Plan, plan_scan
+    from pipescan.planning.scan import ScanPath, build_scan
+    from pipescan.planning.scan_spec import Pattern, ScanSpec
+    from pipescan.planning.segments import PathSegment, SegmentKind
+    from pipescan.planning.trajectory import Trajectory
 
 logging.getLogger(__name__).addHandler(logging.NullHandler())
 
@@ -120,3 +132,55 @@ __all__ = [
     "write_trajectory_csv",
     "write_report_json",
 ]
+
+#: The module each lazily loaded public name comes from (the one table to update when a
+#: name moves).
+_LAZY: dict[str, str] = {
+    **dict.fromkeys(
+        ("Design", "JointLimits", "Manipulator", "BRANCHES", "DEFAULT_HOME", "SingularityType",
+         "classify"),
+        "pipescan.kinematics",
+    ),
+    **dict.fromkeys(
+        ("Curve", "Line", "CircleArc", "Torus", "TorusCircle", "CylinderIntersection",
+         "RunPipeSection", "Reversed", "ArcLengthMethod", "SpacingMode", "Spacing", "arc_length",
+         "parameter_at_arc_length", "spacing_parameters", "Side", "CircumferentialWeld",
+         "LongitudinalWeld", "ElbowWeld", "BranchWeld"),
+        "pipescan.geometry",
+    ),
+    **dict.fromkeys(("Pattern", "ScanSpec"), "pipescan.planning.scan_spec"),
+    **dict.fromkeys(("ScanPath", "build_scan"), "pipescan.planning.scan"),
+    **dict.fromkeys(("PathSegment", "SegmentKind"), "pipescan.planning.segments"),
+    "MotionSpec": "pipescan.planning.motion_spec",
+    "ChecksSpec": "pipescan.planning.checks_spec",
+    **dict.fromkeys(
+        ("PlanConfig", "load_config", "config_from_dict", "config_from_text"), "pipescan.io.config"
+    ),
+    **dict.fromkeys(("Plan", "plan_scan"), "pipescan.planning.planner"),
+    "Trajectory": "pipescan.planning.trajectory",
+    **dict.fromkeys(("Report", "Violation"), "pipescan.planning.checks"),
+    **dict.fromkeys(("write_trajectory_csv", "write_report_json"), "pipescan.io.export"),
+}  # fmt: skip
+
+#: Sub-packages reachable as attributes after a bare ``import pipescan``.
+_SUBPACKAGES = frozenset(
+    ("cli", "errors", "geometry", "io", "kinematics", "planning", "plotting", "validation",
+     "version")
+)  # fmt: skip
+
+
+def __getattr__(name: str) -> object:
+    """Load a public name (or a sub-package) on first use and keep it in the module."""
+    module = _LAZY.get(name)
+    if module is not None:
+        value = getattr(importlib.import_module(module), name)
+    elif name in _SUBPACKAGES:
+        value = importlib.import_module(f"{__name__}.{name}")
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__) | _SUBPACKAGES)

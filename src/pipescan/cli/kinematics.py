@@ -7,6 +7,9 @@ d3 [m], theta4 [rad]``; ``pipescan ik X Y Z PHI`` prints the configuration of a 
 configuration (``motion.home`` of ``--config CONFIG``, else the default home). Both print the
 singularity margins and whether the joint limits hold; ``--json`` prints the same as one JSON
 object. Bad input: one line on stderr, exit 2.
+
+Start-up: building the parser imports nothing but the standard library; a command imports
+numpy and the kinematics when it runs, and the config layer only with ``--config``.
 """
 
 from __future__ import annotations
@@ -14,11 +17,16 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from typing import Any
-
-import numpy as np
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, TypedDict
 
 from pipescan.errors import InputError
+
+if TYPE_CHECKING:
+    import numpy as np
+    from numpy.typing import NDArray
+
+    from pipescan.kinematics import Manipulator
 
 __all__ = ["register"]
 
@@ -27,17 +35,39 @@ _TASK_UNITS = ("m", "m", "m", "rad")
 _JOINT_HELP = ("theta1 [rad]", "theta2 [rad]", "d3 [m]", "theta4 [rad]")
 _TASK_HELP = ("X [m]", "Y [m]", "Z [m]", "phi [rad]")
 
+Home = tuple[float, float, float, float]
 
-def _manipulator(config: str | None) -> tuple[Any, tuple[float, ...]]:
+
+class Configuration(TypedDict):
+    """What the commands report about one configuration (the JSON object's fields)."""
+
+    q: dict[str, float]
+    x: dict[str, float]
+    transducer_axis: list[float]
+    singularity: str
+    d3_margin_m: float
+    rho_margin_m: float
+    within_limits: bool
+    limit_violations: list[str]
+
+
+class Solution(Configuration):
+    """One inverse solution: its branch signs ``[sV, sd]`` and its configuration report."""
+
+    branch: list[int]
+
+
+def _manipulator(config: str | None) -> tuple[Manipulator, Home]:
     """The manipulator and home configuration of ``config`` (None = the built-in default)."""
-    from pipescan.kinematics.manipulator import DEFAULT_HOME, Manipulator
-
     if config is None:
-        return Manipulator.default(), tuple(DEFAULT_HOME)
+        from pipescan.kinematics import DEFAULT_HOME, Manipulator
+
+        return Manipulator.default(), DEFAULT_HOME
     from pipescan.io.config import load_config
 
     loaded = load_config(config)
-    return loaded.manipulator, tuple(loaded.motion.home)
+    h = tuple(float(v) for v in loaded.motion.home)
+    return loaded.manipulator, (h[0], h[1], h[2], h[3])
 
 
 def _finite(name: str, value: float) -> float:
@@ -53,9 +83,9 @@ def _fmt(value: float, unit: str) -> str:
     return f"{value: .9f} m"
 
 
-def _limit_report(manipulator: Any, q: np.ndarray) -> list[str]:
+def _limit_report(manipulator: Manipulator, q: Sequence[float]) -> list[str]:
     """Names of the joints outside their position range."""
-    from pipescan.kinematics.manipulator import JOINT_NAMES
+    from pipescan.kinematics import JOINT_NAMES
 
     lim = manipulator.limits
     return [
@@ -65,15 +95,15 @@ def _limit_report(manipulator: Any, q: np.ndarray) -> list[str]:
     ]
 
 
-def _describe(manipulator: Any, q: np.ndarray) -> dict[str, Any]:
-    """Everything the commands report about one configuration (JSON-ready)."""
-    from pipescan.kinematics.manipulator import JOINT_NAMES, TASK_NAMES
-    from pipescan.kinematics.singularity import SingularityType, classify, joint_margins
+def _describe(manipulator: Manipulator, q: NDArray[np.float64]) -> Configuration:
+    """Everything the commands report about one configuration ``q`` (shape ``(4,)``)."""
+    from pipescan.kinematics import JOINT_NAMES, TASK_NAMES, SingularityType, classify
+    from pipescan.kinematics.singularity import joint_margins
 
     x = manipulator.forward(q)
     d3m, rhom = joint_margins(manipulator.design, q)
     kind = SingularityType(int(classify(manipulator.design, q)))
-    outside = _limit_report(manipulator, q)
+    outside = _limit_report(manipulator, [float(v) for v in q])
     return {
         # "+ 0.0" turns a negative zero into 0.0 in the printed and JSON output
         "q": {name: float(v) + 0.0 for name, v in zip(JOINT_NAMES, q, strict=True)},
@@ -87,17 +117,12 @@ def _describe(manipulator: Any, q: np.ndarray) -> dict[str, Any]:
     }
 
 
-def _print_configuration(info: dict[str, Any], indent: str = "  ") -> None:
-    for (name, value), unit in zip(info["q"].items(), _JOINT_UNITS, strict=True):
+def _print_values(values: Mapping[str, float], units: Sequence[str], indent: str = "  ") -> None:
+    for (name, value), unit in zip(values.items(), units, strict=True):
         print(f"{indent}{name:<7}= {_fmt(value, unit)}")
 
 
-def _print_pose(info: dict[str, Any], indent: str = "  ") -> None:
-    for (name, value), unit in zip(info["x"].items(), _TASK_UNITS, strict=True):
-        print(f"{indent}{name:<7}= {_fmt(value, unit)}")
-
-
-def _print_status(info: dict[str, Any], indent: str = "  ") -> None:
+def _print_status(info: Configuration, indent: str = "  ") -> None:
     print(
         f"{indent}singularity: {info['singularity']} "
         f"(|d3| = {info['d3_margin_m']:.6g} m, |rho| = {info['rho_margin_m']:.6g} m)"
@@ -108,17 +133,25 @@ def _print_status(info: dict[str, Any], indent: str = "  ") -> None:
         print(f"{indent}joint limits: outside ({'; '.join(info['limit_violations'])})")
 
 
+def _arguments(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
+    """The four positional numbers of a command, each finite."""
+    values: list[float] = [_finite(n, float(getattr(args, n))) for n in names]
+    return values
+
+
 def _run_fk(args: argparse.Namespace) -> int:
+    import numpy as np
+
     manipulator, _ = _manipulator(args.config)
-    q = np.array([_finite(n, getattr(args, n)) for n in ("Q1", "Q2", "Q3", "Q4")])
+    q = np.array(_arguments(args, ("Q1", "Q2", "Q3", "Q4")))
     info = _describe(manipulator, q)
     if args.json:
         print(json.dumps({"command": "fk", **info}, indent=2))
         return 0
     print("configuration q:")
-    _print_configuration(info)
+    _print_values(info["q"], _JOINT_UNITS)
     print("pose x (transducer point in F0, pitch in the arm plane):")
-    _print_pose(info)
+    _print_values(info["x"], _TASK_UNITS)
     ax = info["transducer_axis"]
     print(
         "  x_e    = [" + ", ".join(f"{round(v, 6) + 0.0: .6f}" for v in ax) + "] (transducer axis)"
@@ -127,36 +160,46 @@ def _run_fk(args: argparse.Namespace) -> int:
     return 0
 
 
-def _run_ik(args: argparse.Namespace) -> int:
-    from pipescan.kinematics.manipulator import BRANCHES
+def _solve(
+    manipulator: Manipulator, x: NDArray[np.float64], home: Home, args: argparse.Namespace
+) -> list[Solution]:
+    """The inverse solutions ``ik`` reports: every branch with ``--all``, else one."""
+    from pipescan.kinematics import BRANCHES
 
-    manipulator, home = _manipulator(args.config)
-    x = np.array([_finite(n, getattr(args, n)) for n in ("X", "Y", "Z", "PHI")])
     if args.branch is not None and args.all:
         raise InputError("--branch and --all: give one of them, not both")
     if args.all:
         branches = list(BRANCHES)
         qs = manipulator.inverse_all(x, near=home)
     else:
-        branch = tuple(args.branch) if args.branch is not None else (1, 1)
-        qs = manipulator.inverse(x, branch=branch, near=home)[None, :]
-        branches = [branch]
-    solutions = [
-        {"branch": list(b), **_describe(manipulator, q)} for b, q in zip(branches, qs, strict=True)
+        sv, sd = args.branch if args.branch is not None else (1, 1)
+        branches = [(sv, sd)]
+        qs = manipulator.inverse(x, branch=(sv, sd), near=home)[None, :]
+    return [
+        Solution(branch=list(b), **_describe(manipulator, q))
+        for b, q in zip(branches, qs, strict=True)
     ]
+
+
+def _run_ik(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    manipulator, home = _manipulator(args.config)
+    x = np.array(_arguments(args, ("X", "Y", "Z", "PHI")))
+    solutions = _solve(manipulator, x, home, args)
+    pose = dict(zip(("X", "Y", "Z", "phi"), (float(v) for v in x), strict=True))
     if args.json:
-        pose = dict(zip(("X", "Y", "Z", "phi"), (float(v) for v in x), strict=True))
         print(json.dumps({"command": "ik", "x": pose, "solutions": solutions}, indent=2))
         return 0
     print("pose x:")
-    _print_pose({"x": dict(zip(("X", "Y", "Z", "phi"), x, strict=True))})
+    _print_values(pose, _TASK_UNITS)
     near = ", ".join("-" if j == 2 else f"{v:.6g}" for j, v in enumerate(home))
     print(f"revolute angles: the 2 pi-equivalents nearest home ({near}) [rad]")
     for sol in solutions:
         sv, sd = sol["branch"]
         real = "  (the real manipulator)" if (sv, sd) == (1, 1) else ""
         print(f"branch (sV, sd) = ({sv:+d}, {sd:+d}){real}:")
-        _print_configuration(sol)
+        _print_values(sol["q"], _JOINT_UNITS)
         _print_status(sol)
     return 0
 
@@ -171,7 +214,7 @@ def _sign(text: str) -> int:
     return value
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``fk`` and ``ik`` sub-commands to ``sub``."""
     fk = sub.add_parser(
         "fk",

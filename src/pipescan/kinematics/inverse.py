@@ -56,6 +56,8 @@ __all__ = [
 ]
 
 TWO_PI = 2.0 * math.pi
+Masked = tuple[FloatArray, NDArray[np.bool_]]
+"""``(q, ok)``: configurations with NaN rows where the flag ``ok`` is False."""
 _REVOLUTE = (0, 1, 3)
 
 
@@ -180,36 +182,22 @@ def _inverse_core(
     return q, ~bad
 
 
+# on_error="raise" returns q; on_error="mask" returns (q, ok).
 @overload
 def inverse(
-    design: Design,
-    x: ArrayLike,
-    *,
-    branch: tuple[int, int] = ...,
-    near: ArrayLike | None = ...,
-    singular_tol: float = ...,
-    on_error: Literal["raise", OnError.RAISE] = ...,
+    design: Design, x: ArrayLike, *, branch: tuple[int, int] = ..., near: ArrayLike | None = ...,
+    singular_tol: float = ..., on_error: Literal["raise", OnError.RAISE] = ...,
 ) -> FloatArray: ...
 @overload
 def inverse(
-    design: Design,
-    x: ArrayLike,
-    *,
-    branch: tuple[int, int] = ...,
-    near: ArrayLike | None = ...,
-    singular_tol: float = ...,
-    on_error: Literal["mask", OnError.MASK],
-) -> tuple[FloatArray, NDArray[np.bool_]]: ...
+    design: Design, x: ArrayLike, *, branch: tuple[int, int] = ..., near: ArrayLike | None = ...,
+    singular_tol: float = ..., on_error: Literal["mask", OnError.MASK],
+) -> Masked: ...
 @overload
 def inverse(
-    design: Design,
-    x: ArrayLike,
-    *,
-    branch: tuple[int, int] = ...,
-    near: ArrayLike | None = ...,
-    singular_tol: float = ...,
-    on_error: str | OnError = ...,
-) -> FloatArray | tuple[FloatArray, NDArray[np.bool_]]: ...
+    design: Design, x: ArrayLike, *, branch: tuple[int, int] = ..., near: ArrayLike | None = ...,
+    singular_tol: float = ..., on_error: str | OnError = ...,
+) -> FloatArray | Masked: ...
 def inverse(
     design: Design,
     x: ArrayLike,
@@ -218,7 +206,7 @@ def inverse(
     near: ArrayLike | None = None,
     singular_tol: float = DEFAULT_SINGULAR_TOL,
     on_error: str | OnError = OnError.RAISE,
-) -> FloatArray | tuple[FloatArray, NDArray[np.bool_]]:
+) -> FloatArray | Masked:
     """Inverse geometric model ``q = f^-1(x)`` on one branch, in closed form.
 
     Parameters
@@ -269,6 +257,21 @@ def inverse(
     return q
 
 
+@overload
+def inverse_all(
+    design: Design, x: ArrayLike, *, near: ArrayLike | None = ..., singular_tol: float = ...,
+    on_error: Literal["raise", OnError.RAISE] = ...,
+) -> FloatArray: ...
+@overload
+def inverse_all(
+    design: Design, x: ArrayLike, *, near: ArrayLike | None = ..., singular_tol: float = ...,
+    on_error: Literal["mask", OnError.MASK],
+) -> Masked: ...
+@overload
+def inverse_all(
+    design: Design, x: ArrayLike, *, near: ArrayLike | None = ..., singular_tol: float = ...,
+    on_error: str | OnError = ...,
+) -> FloatArray | Masked: ...
 def inverse_all(
     design: Design,
     x: ArrayLike,
@@ -276,7 +279,7 @@ def inverse_all(
     near: ArrayLike | None = None,
     singular_tol: float = DEFAULT_SINGULAR_TOL,
     on_error: str | OnError = OnError.RAISE,
-) -> FloatArray | tuple[FloatArray, NDArray[np.bool_]]:
+) -> FloatArray | Masked:
     """All four inverse branches.
 
     Parameters

@@ -19,9 +19,9 @@ Paper section 2 (direct and inverse geometric models, instantaneous kinematics).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal, overload
 
-import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from pipescan.errors import InputError
 from pipescan.kinematics._batch import FloatArray
@@ -36,6 +36,7 @@ from pipescan.kinematics.design import (
 )
 from pipescan.kinematics.forward import forward, transducer_axis
 from pipescan.kinematics.inverse import (
+    Masked,
     OnError,
     arm_azimuth,
     inverse,
@@ -109,6 +110,21 @@ class Manipulator:
         """Direct geometric model; see :func:`forward`."""
         return forward(self.design, q)
 
+    @overload
+    def inverse(
+        self, x: ArrayLike, *, branch: tuple[int, int] = ..., near: ArrayLike | None = ...,
+        singular_tol: float = ..., on_error: Literal["raise", OnError.RAISE] = ...,
+    ) -> FloatArray: ...
+    @overload
+    def inverse(
+        self, x: ArrayLike, *, branch: tuple[int, int] = ..., near: ArrayLike | None = ...,
+        singular_tol: float = ..., on_error: Literal["mask", OnError.MASK],
+    ) -> Masked: ...
+    @overload
+    def inverse(
+        self, x: ArrayLike, *, branch: tuple[int, int] = ..., near: ArrayLike | None = ...,
+        singular_tol: float = ..., on_error: str | OnError = ...,
+    ) -> FloatArray | Masked: ...
     def inverse(
         self,
         x: ArrayLike,
@@ -117,12 +133,27 @@ class Manipulator:
         near: ArrayLike | None = None,
         singular_tol: float = DEFAULT_SINGULAR_TOL,
         on_error: str | OnError = OnError.RAISE,
-    ) -> FloatArray | tuple[FloatArray, NDArray[np.bool_]]:
+    ) -> FloatArray | Masked:
         """Inverse geometric model on one branch; see :func:`inverse`."""
         return inverse(
             self.design, x, branch=branch, near=near, singular_tol=singular_tol, on_error=on_error
         )
 
+    @overload
+    def inverse_all(
+        self, x: ArrayLike, *, near: ArrayLike | None = ..., singular_tol: float = ...,
+        on_error: Literal["raise", OnError.RAISE] = ...,
+    ) -> FloatArray: ...
+    @overload
+    def inverse_all(
+        self, x: ArrayLike, *, near: ArrayLike | None = ..., singular_tol: float = ...,
+        on_error: Literal["mask", OnError.MASK],
+    ) -> Masked: ...
+    @overload
+    def inverse_all(
+        self, x: ArrayLike, *, near: ArrayLike | None = ..., singular_tol: float = ...,
+        on_error: str | OnError = ...,
+    ) -> FloatArray | Masked: ...
     def inverse_all(
         self,
         x: ArrayLike,
@@ -130,7 +161,7 @@ class Manipulator:
         near: ArrayLike | None = None,
         singular_tol: float = DEFAULT_SINGULAR_TOL,
         on_error: str | OnError = OnError.RAISE,
-    ) -> FloatArray | tuple[FloatArray, NDArray[np.bool_]]:
+    ) -> FloatArray | Masked:
         """All four branches, shape ``(..., 4, 4)``; see :func:`inverse_all`."""
         return inverse_all(self.design, x, near=near, singular_tol=singular_tol, on_error=on_error)
 
