@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from pipescan.cli import main
-from pipescan.kinematics.manipulator import DEFAULT_HOME, Manipulator, wrap_angle
+from pipescan.kinematics import DEFAULT_HOME, Manipulator
+from pipescan.kinematics.inverse import wrap_angle
 
 HOME = ["0", str(math.pi), "0.3", "0"]
 

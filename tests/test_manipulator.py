@@ -1,8 +1,8 @@
 """Geometric model: parameters, direct and inverse models, branches, angle wrapping, batches.
 
 Reference values come from an independent derivation: the homogeneous-transform chain
-``Rz(theta1) Tx(a1) Ry(theta2) Tz(d3) Ry(theta4) Tx(a4 + xk) Ty(zk) Tz(-yk) Ry(phik)`` of
-``spec/KINEMATICS.md``, evaluated with 4x4 matrices.
+``Rz(theta1) Tx(a1) Ry(theta2) Tz(d3) Ry(theta4) Tx(a4 + xk) Ty(zk) Tz(-yk) Ry(phik)`` of the
+model (``docs/kinematics.md``), evaluated with 4x4 matrices.
 """
 
 from __future__ import annotations
@@ -15,21 +15,17 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pipescan.errors import InputError, SingularityError, UnreachableError
-from pipescan.kinematics.manipulator import (
-    BRANCHES,
-    DEFAULT_HOME,
-    Design,
-    JointLimits,
-    Manipulator,
+from pipescan.kinematics.design import BRANCHES, DEFAULT_HOME, Design, JointLimits
+from pipescan.kinematics.forward import forward, transducer_axis
+from pipescan.kinematics.inverse import (
     OnError,
     arm_azimuth,
-    forward,
     inverse,
     inverse_all,
     inverse_path,
-    transducer_axis,
     wrap_angle,
 )
+from pipescan.kinematics.manipulator import Manipulator
 
 TWO_PI = 2.0 * math.pi
 
@@ -89,7 +85,7 @@ def random_design(rng: np.random.Generator) -> Design:
 
 
 def rho_of(d: Design, q: np.ndarray) -> np.ndarray:
-    """``rho`` from the spec's (u, w) form, independent of the package."""
+    """``rho`` from the model's (u, w) form, independent of the package."""
     t2, d3, t4 = q[..., 1], q[..., 2], q[..., 3]
     u = (d.xk + d.a4) * np.cos(t4) - d.yk * np.sin(t4)
     w = d3 - d.yk * np.cos(t4) - (d.xk + d.a4) * np.sin(t4)

@@ -1,7 +1,7 @@
 """Instantaneous kinematics: J, Jdot and the velocity and acceleration maps.
 
 References are central finite differences of the direct model (and of J along a motion),
-and the determinant formula ``det J = -d3 rho`` of the spec, written out here.
+and the determinant formula ``det J = -d3 rho`` of the model, written out here.
 """
 
 from __future__ import annotations
@@ -14,10 +14,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pipescan.errors import InputError, SingularityError
-from pipescan.kinematics.manipulator import (
-    Design,
-    Manipulator,
-    forward,
+from pipescan.kinematics.design import Design
+from pipescan.kinematics.forward import forward
+from pipescan.kinematics.manipulator import Manipulator
+from pipescan.kinematics.rates import (
     jacobian,
     jacobian_dot,
     joint_acceleration,
@@ -39,7 +39,7 @@ def random_design(rng: np.random.Generator) -> Design:
 
 
 def rho_spec(d: Design, q: np.ndarray) -> np.ndarray:
-    """``rho`` in the spec's (u, w) form."""
+    """``rho`` in the model's (u, w) form."""
     t2, d3, t4 = q[..., 1], q[..., 2], q[..., 3]
     u = (d.xk + d.a4) * np.cos(t4) - d.yk * np.sin(t4)
     w = d3 - d.yk * np.cos(t4) - (d.xk + d.a4) * np.sin(t4)

@@ -14,7 +14,9 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 from pipescan.errors import InputError
-from pipescan.kinematics.manipulator import Design, forward, jacobian
+from pipescan.kinematics.design import Design
+from pipescan.kinematics.forward import forward
+from pipescan.kinematics.rates import jacobian
 from pipescan.kinematics.singularity import (
     SingularityType,
     classify,

@@ -9,23 +9,15 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 import yourdfpy
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from pipescan.cli import main
 from pipescan.errors import InputError
-from pipescan.io.urdf import (
-    JOINT_NAMES,
-    chain_transforms,
-    link_points,
-    urdf_from_design,
-    write_urdf,
-)
-from pipescan.kinematics.manipulator import Design, JointLimits, Manipulator
+from pipescan.io.urdf import JOINT_NAMES, urdf_from_design, write_urdf
+from pipescan.kinematics import Design, JointLimits, Manipulator
 
 
 def _closed_form(design, q: np.ndarray) -> np.ndarray:
-    """The direct geometric model of spec/KINEMATICS.md, written out independently."""
+    """The direct geometric model (``docs/kinematics.md``), written out independently."""
     t1, t2, d3, t4 = q
     u = (design.xk + design.a4) * math.cos(t4) - design.yk * math.sin(t4)
     w = d3 - design.yk * math.cos(t4) - (design.xk + design.a4) * math.sin(t4)
@@ -119,44 +111,6 @@ def test_text_reads_back_exactly():
     assert f'xyz="{design.a1!r} 0 0"' in text  # 0.30000000000000004 survives the round trip
 
 
-def test_link_points_end_at_forward_and_batch_equals_loop():
-    m = Manipulator.default()
-    rng = np.random.default_rng(7)
-    qs = _random_q(rng, m.limits, 24).reshape(2, 3, 4, 4)
-    pts = link_points(m.design, qs)
-    assert pts.shape == (2, 3, 4, 6, 3)
-    np.testing.assert_allclose(pts[..., -1, :], m.forward(qs)[..., :3], rtol=0, atol=1e-12)
-    # joint 2 sits at radius a1 in the base plane, the wrist d3 further along the slide
-    np.testing.assert_allclose(np.linalg.norm(pts[..., 1, :], axis=-1), m.design.a1, atol=1e-12)
-    np.testing.assert_allclose(
-        np.linalg.norm(pts[..., 2, :] - pts[..., 1, :], axis=-1), qs[..., 2], atol=1e-12
-    )
-    flat = qs.reshape(-1, 4)
-    loop = np.stack([link_points(m.design, q) for q in flat])
-    np.testing.assert_array_equal(loop.reshape(pts.shape), pts)
-    assert link_points(m.design, flat[0]).shape == (6, 3)
-    assert link_points(m.design, flat[:1]).shape == (1, 6, 3)
-    frames = chain_transforms(m.design, flat[0])
-    np.testing.assert_allclose(frames[-1, :3, :3].T @ frames[-1, :3, :3], np.eye(3), atol=1e-14)
-
-
-@pytest.mark.parametrize(
-    ("q", "match"),
-    [
-        (np.zeros(3), r"q: must have shape \(\.\.\., 4\)"),
-        (np.zeros((2, 5)), r"q: must have shape"),
-        (5.0, r"q: must have shape"),
-        (
-            np.array([0.0, np.nan, 0.3, 0.0]),
-            r"q = .*: component theta2 is nan; every value must be finite",
-        ),
-    ],
-)
-def test_bad_q(q, match):
-    with pytest.raises(InputError, match=match):
-        link_points(Manipulator.default().design, q)
-
-
 def test_bad_urdf_arguments():
     m = Manipulator.default()
     with pytest.raises(InputError, match=r"name = '': must be a non-empty robot name"):
@@ -227,26 +181,3 @@ def test_cli_uses_the_config_design_and_limits(tmp_path):
     design = Design(a1=0.5, a4=0.10, xk=0.05, yk=0.0, zk=-0.01, phik=0.2)
     ref = _closed_form(design, q)
     np.testing.assert_allclose(robot.get_transform("transducer")[:3, 3], ref[:3], atol=1e-12)
-
-
-@settings(max_examples=80, deadline=None, derandomize=True)
-@given(
-    q=st.lists(st.floats(-7.0, 7.0), min_size=4, max_size=4),
-    offsets=st.lists(st.floats(-0.3, 0.3), min_size=4, max_size=4),
-    phik=st.floats(-3.0, 3.0),
-)
-def test_link_points_follow_the_chain_geometry(q, offsets, phik):
-    xk, yk, zk, a4 = offsets
-    design = Design(a1=0.45, a4=abs(a4) + 0.01, xk=xk, yk=yk, zk=zk, phik=phik)
-    qa = np.array(q)
-    p = link_points(design, qa)
-    seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
-    # the links have the design's lengths: a1, |d3|, |a4 + xk|, |zk|, |yk|
-    expected = [design.a1, abs(qa[2]), abs(design.a4 + xk), abs(zk), abs(yk)]
-    np.testing.assert_allclose(seg, expected, rtol=0, atol=1e-12)
-    assert p[0].tolist() == [0.0, 0.0, 0.0] and abs(p[1, 2]) < 1e-15  # joint 2 in the base plane
-    # the zk offset runs along the joint-2 axis Rz(theta1) y0, out of the arm plane
-    y_axis = np.array([-np.sin(qa[0]), np.cos(qa[0]), 0.0])
-    np.testing.assert_allclose(p[4] - p[3], zk * y_axis, atol=1e-12)
-    forward = Manipulator(design, Manipulator.default().limits).forward(qa)
-    np.testing.assert_allclose(p[-1], forward[:3], atol=1e-12)
