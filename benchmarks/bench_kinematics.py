@@ -2,8 +2,9 @@
 
 Run: ``python benchmarks/bench_kinematics.py [N] [REPEATS]`` (default 1e6 configurations,
 best of 5). For each of forward, inverse and jacobian it prints the package's rate, the bare
-numpy rate measured in the same run, and their ratio (target >= 0.7). The bare versions skip
-validation, error masks and singularity checks; they produce the same arrays.
+numpy rate measured in the same run (the two alternate, so that a busy machine slows both
+alike), and their ratio (target >= 0.7). The bare versions skip validation, error masks and
+singularity checks; they produce the same arrays.
 """
 
 from __future__ import annotations
@@ -15,7 +16,10 @@ from collections.abc import Callable
 
 import numpy as np
 
-from pipescan.kinematics.manipulator import Design, forward, inverse, jacobian
+from pipescan.kinematics.design import Design
+from pipescan.kinematics.forward import forward
+from pipescan.kinematics.inverse import inverse
+from pipescan.kinematics.rates import jacobian
 
 
 def bare_forward(d: Design, q: np.ndarray) -> np.ndarray:
@@ -24,11 +28,11 @@ def bare_forward(d: Design, q: np.ndarray) -> np.ndarray:
     c1, s1 = np.cos(t1), np.sin(t1)
     cg, sg = np.cos(g), np.sin(g)
     a = d.xk + d.a4
-    rho = d.a1 + d3 * np.sin(t2) + a * cg - d.yk * sg
+    rho = d.a1 + d3 * np.sin(t2) + (a * cg - d.yk * sg)
     out = np.empty(q.shape)
     out[..., 0] = rho * c1 - d.zk * s1
     out[..., 1] = rho * s1 + d.zk * c1
-    out[..., 2] = d3 * np.cos(t2) - a * sg - d.yk * cg
+    out[..., 2] = d3 * np.cos(t2) + (-a * sg - d.yk * cg)
     out[..., 3] = g + d.phik
     return out
 
@@ -78,20 +82,24 @@ def bare_jacobian(d: Design, q: np.ndarray) -> np.ndarray:
     return jac
 
 
-def best_time(f: Callable[[], np.ndarray], repeats: int) -> float:
-    f()  # warm up
-    times = []
+def best_times(
+    ours: Callable[[], np.ndarray], bare: Callable[[], np.ndarray], repeats: int
+) -> tuple[float, float]:
+    """Best wall times [s] of ``ours`` and ``bare``, run alternately so that load hits both."""
+    ours(), bare()  # warm up
+    t_ours, t_bare = [], []
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+        for f, times in ((ours, t_ours), (bare, t_bare)):
+            t0 = time.perf_counter()
+            f()
+            times.append(time.perf_counter() - t0)
+    return min(t_ours), min(t_bare)
 
 
 def main(argv: list[str]) -> int:
     n = int(float(argv[0])) if argv else 1_000_000
     repeats = int(argv[1]) if len(argv) > 1 else 5
-    d = Design()
+    d = Design(yk=0.01)  # a non-zero yk, so that every term of the model is exercised
     rng = np.random.default_rng(0)
     q = np.column_stack(
         [
@@ -116,8 +124,7 @@ def main(argv: list[str]) -> int:
     print(f"{'':10s} {'pipescan [M/s]':>15s} {'bare numpy [M/s]':>17s} {'ratio':>7s}")
     worst = math.inf
     for name, ours, bare in cases:
-        t_ours = best_time(ours, repeats)
-        t_bare = best_time(bare, repeats)
+        t_ours, t_bare = best_times(ours, bare, repeats)
         ratio = t_bare / t_ours
         worst = min(worst, ratio)
         print(f"{name:10s} {n / t_ours / 1e6:15.2f} {n / t_bare / 1e6:17.2f} {ratio:7.2f}")
