@@ -2,7 +2,9 @@
 
 One module per group of sub-commands; each exposes ``register(subparsers)``, which adds its
 sub-commands and sets ``func`` (a callable ``args -> exit code``) on each. To add a command,
-add a module here and list it in ``_COMMAND_MODULES``.
+add a module here and list it in ``_COMMAND_MODULES``. A command module imports only the
+standard library at module level (building the parser must stay cheap: ``pipescan --help``
+loads neither numpy nor the config layer); its ``func`` imports what the command needs.
 
 Exit codes: 0 success (a plan that passes every check), 1 a plan computed but violating a
 check, 2 bad input (one line on stderr, no traceback).
@@ -43,6 +45,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Plan ultrasonic scans of pipe welds for a 4-DoF RRPR manipulator.",
     )
     parser.add_argument("--version", action="version", version=f"pipescan {__version__}")
+    parser.set_defaults(func=None)  # a sub-command sets its own
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in _COMMAND_MODULES:
         importlib.import_module(name).register(sub)
@@ -53,7 +56,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the process exit code."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    if not getattr(args, "func", None):
+    if args.func is None:
         parser.print_help(sys.stderr)
         return 2
     try:

@@ -23,7 +23,7 @@ from typing import Literal, overload
 
 from numpy.typing import ArrayLike
 
-from pipescan.errors import InputError
+from pipescan.errors import ParameterError
 from pipescan.kinematics._batch import FloatArray
 from pipescan.kinematics.design import (
     BRANCHES,
@@ -90,6 +90,12 @@ class Manipulator:
 
     The methods are the stable face of the module-level functions of the same names (which
     take the design as first argument); see those for the details.
+
+    Raises
+    ------
+    ParameterError
+        ``Manipulator.design`` not a :class:`Design`, or ``Manipulator.limits`` not a
+        :class:`JointLimits`.
     """
 
     design: Design = field(default_factory=Design)
@@ -97,9 +103,9 @@ class Manipulator:
 
     def __post_init__(self) -> None:
         if not isinstance(self.design, Design):
-            raise InputError(f"design = {self.design!r}: must be a Design")
+            raise ParameterError("Manipulator", "design", self.design, "must be a Design")
         if not isinstance(self.limits, JointLimits):
-            raise InputError(f"limits = {self.limits!r}: must be a JointLimits")
+            raise ParameterError("Manipulator", "limits", self.limits, "must be a JointLimits")
 
     @classmethod
     def default(cls) -> Manipulator:
