@@ -11,13 +11,14 @@ import numpy as np
 import pytest
 
 import pipescan
-from pipescan.errors import ParameterError
+from pipescan.errors import InputError, ParameterError
 from pipescan.io import urdf
 from pipescan.kinematics import DEFAULT_HOME, JOINT_NAMES, Design, JointLimits, Manipulator
 from pipescan.kinematics import manipulator as facade
 from pipescan.kinematics.chain import CHAIN_STEPS, chain_transforms, link_points
 from pipescan.kinematics.forward import forward, rho, transducer_axis
 from pipescan.kinematics.inverse import inverse, inverse_all
+from pipescan.kinematics.singularity import classify, type1_cylinder, type2_circle
 from pipescan.kinematics.singularity import rho as singularity_rho
 
 SRC = Path(pipescan.__file__).parent
@@ -154,3 +155,42 @@ def test_masked_inverse_batch_equals_loop(shape):
         np.testing.assert_array_equal(q_all[idx], qai)
     if len(flat) > 1:
         assert not ok.reshape(-1)[1] and np.isnan(q.reshape(-1, 4)[1]).all()
+
+
+# ------------------------------------------------------------------------------------------
+# behaviour that was wrong before the shared checks
+# ------------------------------------------------------------------------------------------
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: Design(a1="0.5"),  # a numeric string was read as a number
+        lambda: JointLimits(velocity=("1", 1, 1, 1)),
+        lambda: JointLimits(position_min=(-1, 1, b"0", -1)),
+    ],
+)
+def test_strings_are_not_numbers(make):
+    with pytest.raises(ParameterError, match=r"must be a number"):
+        make()
+
+
+def test_a_bool_is_not_a_tolerance():
+    q = np.array([0.0, 3.0, 0.3, 0.0])
+    with pytest.raises(InputError, match=r"tol = True: must be a finite number >= 0"):
+        classify(DESIGN, q, tol=True)  # was read as a tolerance of 1 m
+    with pytest.raises(InputError, match=r"phi = True: must be a finite number"):
+        type2_circle(DESIGN, True)
+
+
+@pytest.mark.parametrize(
+    ("z_range", "match"),
+    [
+        (("a", 1.0), r"z_range\[0\] = 'a': must be a finite number"),
+        ((0.0, 1.0, 2.0), r"z_range = \(0\.0, 1\.0, 2\.0\): must be two finite numbers"),
+        (0.5, r"z_range = 0\.5: must be two finite numbers"),
+        ((0.0, math.inf), r"z_range\[1\] = inf: must be a finite number"),
+    ],
+)
+def test_cylinder_heights_are_checked(z_range, match):
+    # these raised Python's own ValueError or TypeError ("too many values to unpack")
+    with pytest.raises(InputError, match=match):
+        type1_cylinder(DESIGN, z_range=z_range)

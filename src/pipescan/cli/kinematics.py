@@ -135,8 +135,8 @@ def _print_status(info: Configuration, indent: str = "  ") -> None:
 
 def _arguments(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
     """The four positional numbers of a command, each finite."""
-    values: list[float] = [_finite(n, float(getattr(args, n))) for n in names]
-    return values
+    given = vars(args)
+    return [_finite(n, float(given[n])) for n in names]
 
 
 def _run_fk(args: argparse.Namespace) -> int:

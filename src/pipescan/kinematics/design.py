@@ -117,20 +117,16 @@ class JointLimits:
     jerk: tuple[float, float, float, float] = (8.0, 15.0, 3.0, 20.0)
 
     def __post_init__(self) -> None:
-        for name in ("position_min", "position_max"):
-            self._store(name, check_numbers("JointLimits", name, getattr(self, name), 4,
-                                            what=_JOINT_VALUES))  # fmt: skip
+        for f in fields(self):
+            magnitude = f.name not in ("position_min", "position_max")
+            values = check_numbers("JointLimits", f.name, getattr(self, f.name), 4,
+                                   gt=0.0 if magnitude else None, what=_JOINT_VALUES)  # fmt: skip
+            object.__setattr__(self, f.name, values)
         for j, (lo, hi) in enumerate(zip(self.position_min, self.position_max, strict=True)):
             if not lo < hi:
                 raise ParameterError(
                     "JointLimits", "position_min", lo, f"must be < position_max[{j}] = {hi!r}", j
                 )
-        for name in ("velocity", "acceleration", "jerk"):
-            self._store(name, check_numbers("JointLimits", name, getattr(self, name), 4,
-                                            gt=0.0, what=_JOINT_VALUES))  # fmt: skip
-
-    def _store(self, name: str, values: tuple[float, ...]) -> None:
-        object.__setattr__(self, name, values)
 
     def as_dict(self) -> dict[str, list[float]]:
         """The fields as a plain dict of lists, keyed by field name."""

@@ -22,6 +22,7 @@ Paper eqs. 15-18.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from enum import IntEnum
 
 import numpy as np
@@ -225,9 +226,13 @@ def type1_cylinder(
         Grids for ``plot_surface``; radius ``|zk|``.
     """
     n = _check_n(n, 3)
-    z0, z1 = (float(v) for v in z_range)
-    if not (math.isfinite(z0) and math.isfinite(z1) and z0 < z1):
-        raise InputError(f"z_range = {z_range!r}: must be finite with z_range[0] < z_range[1]")
+    rule = "must be two finite numbers with z_range[0] < z_range[1]"
+    rims = tuple(z_range) if isinstance(z_range, Iterable) else ()
+    if len(rims) != 2:
+        raise InputError(f"z_range = {z_range!r}: {rule}")
+    z0, z1 = (check_finite(f"z_range[{i}]", v) for i, v in enumerate(rims))
+    if not z0 < z1:
+        raise InputError(f"z_range = {z_range!r}: {rule}")
     theta = np.linspace(0.0, 2.0 * math.pi, n)
     r = abs(design.zk)
     X = np.broadcast_to(r * np.cos(theta), (2, n)).copy()
