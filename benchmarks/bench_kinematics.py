@@ -45,8 +45,8 @@ def bare_inverse(d: Design, x: np.ndarray) -> np.ndarray:
     out[..., 0] = np.arctan2(Y * v - X * d.zk, X * v + Y * d.zk)
     g = phi - d.phik
     cg, sg = np.cos(g), np.sin(g)
-    p = v - d.a1 - a * cg + d.yk * sg
-    c = Z + a * sg + d.yk * cg
+    p = v - d.a1 - (a * cg - d.yk * sg)
+    c = Z - (-a * sg - d.yk * cg)
     out[..., 1] = np.arctan2(p, c)
     out[..., 2] = np.sqrt(p * p + c * c)
     t4 = g - out[..., 1]

@@ -10,7 +10,9 @@ With ``g = theta2 + theta4`` and ``A = xk + a4`` the model is::
 
 so the transducer point is ``Rz(theta1) [rho, zk, Z]`` and the transducer frame's rotation is
 ``Rz(theta1) Ry(phi)``. The arm-plane terms are computed in one place,
-:func:`arm_plane_terms`, which :func:`forward`, :func:`rho` and the Jacobian share. The model is
+:func:`arm_plane_terms`, which :func:`forward`, :func:`rho` and the Jacobian share; the
+mounting offset turned by ``g`` (:func:`mounting_offset`) is shared with the inverse model and
+the type-2 circle too. The model is
 described in ``docs/kinematics.md``; frames and shapes in ``docs/conventions.md``.
 
 References
@@ -28,7 +30,14 @@ from numpy.typing import ArrayLike
 from pipescan.kinematics._batch import FloatArray, as_batch
 from pipescan.kinematics.design import JOINT_NAMES, Design
 
-__all__ = ["ArmPlaneTerms", "arm_plane_terms", "forward", "rho", "transducer_axis"]
+__all__ = [
+    "ArmPlaneTerms",
+    "arm_plane_terms",
+    "forward",
+    "mounting_offset",
+    "rho",
+    "transducer_axis",
+]
 
 
 class ArmPlaneTerms(NamedTuple):
@@ -55,16 +64,25 @@ class ArmPlaneTerms(NamedTuple):
     """Height ``Z`` of the transducer point [m]."""
 
 
+def mounting_offset(design: Design, g: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The mounting offset turned by ``g``, in the arm plane: ``(rg, zg)`` [m].
+
+    ``rg = A cos(g) - yk sin(g)`` (radial) and ``zg = -A sin(g) - yk cos(g)`` (axial), with
+    ``A = xk + a4``: the transducer point sits at ``(a1 + d3 sin(theta2) + rg, d3 cos(theta2)
+    + zg)`` in the arm plane. Shared by the direct and inverse models and the type-2 circle.
+    """
+    a = design.xk + design.a4
+    b = design.yk
+    cg, sg = np.cos(g), np.sin(g)
+    return a * cg - b * sg, -a * sg - b * cg
+
+
 def arm_plane_terms(design: Design, q: FloatArray) -> ArmPlaneTerms:
     """The arm-plane terms of checked configurations ``q`` (shape ``(..., 4)``, finite)."""
     t2, d3 = q[..., 1], q[..., 2]
     g = t2 + q[..., 3]
-    a = design.xk + design.a4
-    b = design.yk
     c2, s2 = np.cos(t2), np.sin(t2)
-    cg, sg = np.cos(g), np.sin(g)
-    rg = a * cg - b * sg
-    zg = -a * sg - b * cg
+    rg, zg = mounting_offset(design, g)
     return ArmPlaneTerms(g, c2, s2, rg, zg, design.a1 + d3 * s2 + rg, d3 * c2 + zg)
 
 

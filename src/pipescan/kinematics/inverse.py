@@ -45,6 +45,7 @@ from pipescan.kinematics.design import (
     TASK_NAMES,
     Design,
 )
+from pipescan.kinematics.forward import mounting_offset
 
 __all__ = [
     "OnError",
@@ -151,8 +152,6 @@ def _inverse_core(
     """Branch ``(sv, sd)`` of the inverse; returns ``(q, ok)`` (``ok`` None when all are ok)."""
     X, Y, Z, phi = x[..., 0], x[..., 1], x[..., 2], x[..., 3]
     zk = design.zk
-    a = design.xk + design.a4
-    b = design.yk
     rr = X * X + Y * Y - zk * zk  # = rho^2 = V^2
     v = np.sqrt(np.maximum(rr, 0.0))
     if sv < 0:
@@ -160,9 +159,9 @@ def _inverse_core(
     q = np.empty(x.shape)
     q[..., 0] = np.arctan2(Y * v - X * zk, X * v + Y * zk)
     g = phi - design.phik
-    cg, sg = np.cos(g), np.sin(g)
-    p = v - design.a1 - a * cg + b * sg  # = d3 sin(theta2)
-    c = Z + a * sg + b * cg  # = d3 cos(theta2)
+    rg, zg = mounting_offset(design, g)
+    p = v - design.a1 - rg  # = d3 sin(theta2)
+    c = Z - zg  # = d3 cos(theta2)
     d2 = p * p + c * c
     d3 = np.sqrt(d2)
     if sd < 0:

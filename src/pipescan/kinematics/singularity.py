@@ -31,7 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 from pipescan.errors import InputError
 from pipescan.kinematics._batch import FloatArray, as_batch, check_finite, check_tolerance
 from pipescan.kinematics.design import DEFAULT_SINGULAR_TOL, JOINT_NAMES, TASK_NAMES, Design
-from pipescan.kinematics.forward import rho
+from pipescan.kinematics.forward import mounting_offset, rho
 
 __all__ = [
     "SingularityType",
@@ -171,11 +171,8 @@ def type2_circle_geometry(design: Design, phi: ArrayLike) -> tuple[FloatArray, F
     ----------
     Paper eq. 18.
     """
-    g = np.asarray(phi, dtype=np.float64) - design.phik
-    a = design.xk + design.a4
-    cg, sg = np.cos(g), np.sin(g)
-    radius = np.hypot(design.a1 + a * cg - design.yk * sg, design.zk)
-    return radius, -a * sg - design.yk * cg
+    rg, zg = mounting_offset(design, np.asarray(phi, dtype=np.float64) - design.phik)
+    return np.hypot(design.a1 + rg, design.zk), zg
 
 
 def distance_to_type2(design: Design, x: ArrayLike) -> FloatArray:
