@@ -1,7 +1,7 @@
 """Instantaneous kinematics: J, Jdot and the velocity and acceleration maps.
 
 References are central finite differences of the direct model (and of J along a motion),
-and the determinant formula ``det J = -d3 rho`` of the spec, written out here.
+and the determinant formula ``det J = -d3 rho`` of the model, written out here.
 """
 
 from __future__ import annotations
@@ -14,10 +14,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pipescan.errors import InputError, SingularityError
-from pipescan.kinematics.manipulator import (
-    Design,
-    Manipulator,
-    forward,
+from pipescan.kinematics.design import Design
+from pipescan.kinematics.forward import forward
+from pipescan.kinematics.manipulator import Manipulator
+from pipescan.kinematics.rates import (
     jacobian,
     jacobian_dot,
     joint_acceleration,
@@ -39,7 +39,7 @@ def random_design(rng: np.random.Generator) -> Design:
 
 
 def rho_spec(d: Design, q: np.ndarray) -> np.ndarray:
-    """``rho`` in the spec's (u, w) form."""
+    """``rho`` in the model's (u, w) form."""
     t2, d3, t4 = q[..., 1], q[..., 2], q[..., 3]
     u = (d.xk + d.a4) * np.cos(t4) - d.yk * np.sin(t4)
     w = d3 - d.yk * np.cos(t4) - (d.xk + d.a4) * np.sin(t4)
@@ -209,13 +209,13 @@ def test_singular_configurations_refuse_the_inverse_maps():
         (lambda d: jacobian_dot(d, [0, 1, 0.3, 0], [0, 0, np.nan, 0]), r"dq = .*d3 is nan"),
         (
             lambda d: task_velocity(d, np.zeros((3, 4)), np.zeros((2, 4))),
-            r"q of shape \(3, 4\) and dq of shape \(2, 4\) do not broadcast",
+            r"dq: must broadcast against q of shape \(3, 4\), got shape \(2, 4\)",
         ),
         (lambda d: task_acceleration(d, [0, 1, 0.3, 0], [0] * 4, [0] * 5), r"ddq: must have shape"),
         (lambda d: joint_velocity(d, [0, 1, 0.3, 0], [0, 0, 0, np.inf]), r"dx = .*phi is inf"),
         (
             lambda d: joint_velocity(d, [0, 1, 0.3, 0], [0] * 4, singular_tol=float("nan")),
-            r"singular_tol = nan: must be finite",
+            r"singular_tol = nan: must be a finite number",
         ),
         (lambda d: joint_acceleration(d, [0, 1, 0.3, 0], [0] * 4, None, [1]), r"ddx: must have"),
     ],

@@ -12,27 +12,26 @@ Joint-space margins are ``|d3|`` and ``|rho|`` [m]; task-space distances are Euc
 distances [m] from the transducer point to the cylinder and to the circle of its own ``phi``.
 A configuration is exactly singular when a margin is ``<= tol`` (default 1e-9 m).
 
+The varieties and margins are described in ``docs/kinematics.md``.
+
 References
 ----------
-Paper eqs. 15-18; ``spec/KINEMATICS.md``, section "Singularities".
+Paper eqs. 15-18.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from enum import IntEnum
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import InputError
-from pipescan.kinematics.manipulator import (
-    DEFAULT_SINGULAR_TOL,
-    JOINT_NAMES,
-    TASK_NAMES,
-    Design,
-    _as_batch,
-)
+from pipescan.kinematics._batch import FloatArray, as_batch, check_finite, check_tolerance
+from pipescan.kinematics.design import DEFAULT_SINGULAR_TOL, JOINT_NAMES, TASK_NAMES, Design
+from pipescan.kinematics.forward import mounting_offset, rho
 
 __all__ = [
     "SingularityType",
@@ -47,9 +46,6 @@ __all__ = [
     "type2_circle_geometry",
 ]
 
-FloatArray = NDArray[np.float64]
-
-
 class SingularityType(IntEnum):
     """Kind of singularity of a configuration (bit 1: type 1, bit 2: type 2)."""
 
@@ -59,29 +55,6 @@ class SingularityType(IntEnum):
     TYPE2 = 2
     """``d3 = 0``: the prismatic joint is fully retracted."""
     BOTH = 3
-
-
-def rho(design: Design, q: ArrayLike) -> FloatArray:
-    """Radial coordinate ``rho`` of the transducer point's projection in the arm plane.
-
-    Parameters
-    ----------
-    design : Design
-    q : array_like, shape (..., 4) [rad, rad, m, rad]
-
-    Returns
-    -------
-    rho : ndarray, shape (...) [m]
-        ``a1 + d3 sin(theta2) + (xk + a4) cos(g) - yk sin(g)``, ``g = theta2 + theta4``.
-
-    References
-    ----------
-    Paper eq. 15; ``spec/KINEMATICS.md``.
-    """
-    qa = _as_batch("q", q, JOINT_NAMES)
-    t2, d3 = qa[..., 1], qa[..., 2]
-    g = t2 + qa[..., 3]
-    return design.a1 + d3 * np.sin(t2) + (design.xk + design.a4) * np.cos(g) - design.yk * np.sin(g)
 
 
 def det_jacobian(design: Design, q: ArrayLike) -> FloatArray:
@@ -98,9 +71,9 @@ def det_jacobian(design: Design, q: ArrayLike) -> FloatArray:
 
     References
     ----------
-    Paper eq. 16; ``spec/KINEMATICS.md``.
+    Paper eq. 16.
     """
-    qa = _as_batch("q", q, JOINT_NAMES)
+    qa = as_batch("q", q, JOINT_NAMES)
     return -qa[..., 2] * rho(design, qa)
 
 
@@ -119,7 +92,7 @@ def joint_margins(design: Design, q: ArrayLike) -> tuple[FloatArray, FloatArray]
     rho_margin : ndarray, shape (...) [m]
         ``|rho|`` (type 1).
     """
-    qa = _as_batch("q", q, JOINT_NAMES)
+    qa = as_batch("q", q, JOINT_NAMES)
     return np.abs(qa[..., 2]), np.abs(rho(design, qa))
 
 
@@ -141,12 +114,7 @@ def classify(
     shape ``(...)`` whose values are :class:`SingularityType` codes (compare them with the
     members, e.g. ``classify(d, q) == SingularityType.TYPE1``).
     """
-    try:
-        tol_f = float(tol)
-    except (TypeError, ValueError):
-        tol_f = math.nan
-    if not (math.isfinite(tol_f) and tol_f >= 0.0):
-        raise InputError(f"tol = {tol!r}: must be a finite number >= 0 [m]")
+    tol_f = check_tolerance("tol", tol)
     d3m, rhom = joint_margins(design, q)
     code = (rhom <= tol_f).astype(np.int_) + 2 * (d3m <= tol_f).astype(np.int_)
     if code.ndim == 0:
@@ -159,7 +127,7 @@ def _task(name: str, x: ArrayLike) -> FloatArray:
         shape = np.shape(x)
     except ValueError:
         shape = ()
-    return _as_batch(name, x, TASK_NAMES[:3] if shape[-1:] == (3,) else TASK_NAMES)
+    return as_batch(name, x, TASK_NAMES[:3] if shape[-1:] == (3,) else TASK_NAMES)
 
 
 def distance_to_type1(design: Design, x: ArrayLike) -> FloatArray:
@@ -203,11 +171,8 @@ def type2_circle_geometry(design: Design, phi: ArrayLike) -> tuple[FloatArray, F
     ----------
     Paper eq. 18.
     """
-    g = np.asarray(phi, dtype=np.float64) - design.phik
-    a = design.xk + design.a4
-    cg, sg = np.cos(g), np.sin(g)
-    radius = np.hypot(design.a1 + a * cg - design.yk * sg, design.zk)
-    return radius, -a * sg - design.yk * cg
+    rg, zg = mounting_offset(design, np.asarray(phi, dtype=np.float64) - design.phik)
+    return np.hypot(design.a1 + rg, design.zk), zg
 
 
 def distance_to_type2(design: Design, x: ArrayLike) -> FloatArray:
@@ -228,7 +193,7 @@ def distance_to_type2(design: Design, x: ArrayLike) -> FloatArray:
     ----------
     Paper eq. 18.
     """
-    xa = _as_batch("x", x, TASK_NAMES)
+    xa = as_batch("x", x, TASK_NAMES)
     radius, height = type2_circle_geometry(design, xa[..., 3])
     return np.hypot(np.hypot(xa[..., 0], xa[..., 1]) - radius, xa[..., 2] - height)
 
@@ -258,9 +223,13 @@ def type1_cylinder(
         Grids for ``plot_surface``; radius ``|zk|``.
     """
     n = _check_n(n, 3)
-    z0, z1 = (float(v) for v in z_range)
-    if not (math.isfinite(z0) and math.isfinite(z1) and z0 < z1):
-        raise InputError(f"z_range = {z_range!r}: must be finite with z_range[0] < z_range[1]")
+    rule = "must be two finite numbers with z_range[0] < z_range[1]"
+    rims = tuple(z_range) if isinstance(z_range, Iterable) else ()
+    if len(rims) != 2:
+        raise InputError(f"z_range = {z_range!r}: {rule}")
+    z0, z1 = (check_finite(f"z_range[{i}]", v) for i, v in enumerate(rims))
+    if not z0 < z1:
+        raise InputError(f"z_range = {z_range!r}: {rule}")
     theta = np.linspace(0.0, 2.0 * math.pi, n)
     r = abs(design.zk)
     X = np.broadcast_to(r * np.cos(theta), (2, n)).copy()
@@ -288,9 +257,7 @@ def type2_circle(design: Design, phi: float, n: int = 128) -> FloatArray:
     Paper eq. 18.
     """
     n = _check_n(n, 3)
-    phi_f = float(phi)
-    if not math.isfinite(phi_f):
-        raise InputError(f"phi = {phi!r}: must be finite")
+    phi_f = check_finite("phi", phi)
     radius, height = type2_circle_geometry(design, phi_f)
     theta = np.linspace(0.0, 2.0 * math.pi, n)
     return np.column_stack(
