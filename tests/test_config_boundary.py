@@ -19,7 +19,8 @@ import pipescan
 
 ROOT = Path(pipescan.__file__).parent
 #: A file key: a table name, a dot and a key, not part of a longer dotted name.
-FILE_KEY = re.compile(r"(?<![\w.])(scan|motion|weld|design|limits|checks)\.[a-z_]")
+#: (``default-design.md``, a page name, is none.)
+FILE_KEY = re.compile(r"(?<![\w.\-/])(scan|motion|weld|design|limits|checks)\.(?!md\b)[a-z_]")
 #: Where ConfigError may be named: the config layer, and the module that defines it.
 ALLOWED = ("io/config",)
 DEFINES = ("errors.py", "__init__.py")

@@ -4,7 +4,7 @@
 d3 [m], theta4 [rad]``; ``pipescan ik X Y Z PHI`` prints the configuration of a pose
 ``X, Y, Z [m], phi [rad]`` on one branch (``--branch SV SD``, default ``1 1``) or on all four
 (``--all``). Revolute angles of ``ik`` are the ``2 pi``-equivalents nearest the home
-configuration (``motion.home`` of ``--config CONFIG``, else the default home). Both print the
+configuration (the home of ``--config CONFIG``, else the default home). Both print the
 singularity margins and whether the joint limits hold; ``--json`` prints the same as one JSON
 object. Bad input: one line on stderr, exit 2.
 

@@ -1,7 +1,7 @@
 """The weld types: one module each, on one base class, in one registry.
 
 :class:`Weld` (in :mod:`~pipescan.geometry.welds.base`) is what every weld type offers;
-:data:`WELD_TYPES` maps the config's ``weld.type`` word to the class, and
+:data:`WELD_TYPES` maps each weld's type word (``Weld.weld_type``) to the class, and
 :func:`register_weld` adds a type to it. The part surfaces are
 :class:`~pipescan.geometry.surfaces.CylinderSurface` and
 :class:`~pipescan.geometry.surfaces.TorusSurface`. ``docs/extending.md`` shows how to add a weld

@@ -1,7 +1,7 @@
 """The weld base class and what the weld types share: sides, sweeps, offset maps, helpers.
 
 Every weld type is a frozen dataclass subclass of :class:`Weld` whose fields are its parameters
-(with their defaults), registered under its ``weld.type`` word by
+(with their defaults), registered under its type word (``weld_type``) by
 :func:`~pipescan.geometry.welds.registry.register_weld`. A weld offers
 
 - ``centreline``: the weld centreline as a :class:`~pipescan.geometry.curves.Curve` whose
@@ -67,7 +67,7 @@ check_range = _check_range
 
 
 class Side(enum.Enum):
-    """The side of a weld a scan runs on (the config's ``scan.side`` words)."""
+    """The side of a weld a scan runs on (``ScanSpec.side``; the values are the config's words)."""
 
     ABOVE = "above"
     BELOW = "below"
@@ -203,7 +203,7 @@ class Weld(abc.ABC):
     Attributes
     ----------
     weld_type : str
-        The config's ``weld.type`` word (the registry's key).
+        The weld's type word, as a config names it (the registry's key).
     sides : tuple of Side
         The sides a scan may take; the first is the default.
     """

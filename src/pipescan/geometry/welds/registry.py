@@ -1,4 +1,4 @@
-"""The weld types by their ``weld.type`` word: the one registry, filled by a class decorator.
+"""The weld types by their type word (``Weld.weld_type``): one registry, filled by a decorator.
 
 A weld type registers itself where it is defined::
 
@@ -23,7 +23,7 @@ from pipescan.geometry.welds.base import Weld
 
 __all__ = ["WELD_TYPES", "register_weld"]
 
-#: The weld classes by their config name (``weld.type``), in the order they were registered.
+#: The weld classes by their type word (``Weld.weld_type``), in the order they were registered.
 WELD_TYPES: dict[str, type[Weld]] = {}
 
 W = TypeVar("W", bound=type[Weld])
