@@ -7,19 +7,62 @@ segments (or a slice of a :class:`~pipescan.planning.trajectory.Trajectory`).
 
 from __future__ import annotations
 
+import enum
+from collections.abc import Iterable
 from dataclasses import dataclass, fields
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from pipescan.planning.segments import SegmentKind
 
-__all__ = ["KIND_CODES", "SAMPLE_FIELDS", "SampleBlock"]
+__all__ = [
+    "KIND_CODES",
+    "SAMPLE_FIELDS",
+    "BlockSink",
+    "MotionKind",
+    "SampleBlock",
+    "SegmentTiming",
+    "concatenate_blocks",
+]
 
 FloatArray = NDArray[np.float64]
 
 #: The integer code of each segment kind in :attr:`SampleBlock.kind` (its position here).
 KIND_CODES: tuple[SegmentKind, ...] = tuple(SegmentKind)
+
+
+class MotionKind(enum.Enum):
+    """How a segment moves the manipulator."""
+
+    #: Along a curve in task space (scan segments, touch-down, lift-off), timed by its arc length.
+    CARTESIAN = "cartesian"
+    #: A joint-space move between two configurations (the approach and retract transits).
+    JOINT_SPACE = "joint_space"
+
+
+@dataclass(frozen=True)
+class SegmentTiming:
+    """One segment of a plan's timeline.
+
+    Attributes
+    ----------
+    kind : SegmentKind
+        What the segment is in the CSV's ``kind`` column.
+    motion : MotionKind
+        Along a curve or a joint-space move.
+    start, duration : float [s]
+        Start time on the plan's clock and duration.
+    length : float or None [m]
+        Path length of a Cartesian segment; None for a joint-space move.
+    """
+
+    kind: SegmentKind
+    motion: MotionKind
+    start: float
+    duration: float
+    length: float | None
 
 
 @dataclass(frozen=True)
@@ -83,3 +126,29 @@ class SampleBlock:
 
 #: The per-sample array fields of a block, in order.
 SAMPLE_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(SampleBlock) if f.name != "start")
+
+
+class BlockSink(Protocol):
+    """Anything that consumes a plan's samples block by block, in time order (a file writer)."""
+
+    def write(self, block: SampleBlock) -> None:
+        """Take the next block (its arrays are read-only and may be dropped after the call)."""
+        ...
+
+
+def concatenate_blocks(blocks: Iterable[SampleBlock]) -> dict[str, NDArray[np.generic]]:
+    """The per-sample fields of consecutive blocks, joined: ``{field: array}``.
+
+    Raises
+    ------
+    ValueError
+        If there are no blocks.
+    """
+    parts: dict[str, list[NDArray[np.generic]]] = {name: [] for name in SAMPLE_FIELDS}
+    for block in blocks:
+        for name in SAMPLE_FIELDS:
+            parts[name].append(getattr(block, name))
+    if not parts["t"]:
+        raise ValueError("no blocks to concatenate")
+    return {name: np.concatenate(arrays) for name, arrays in parts.items()}
+

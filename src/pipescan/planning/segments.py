@@ -31,15 +31,21 @@ class SegmentKind(enum.Enum):
 
 @runtime_checkable
 class Surface(Protocol):
-    """A part surface the probe rides on.
-
-    A surface may also offer ``inward_normal_derivatives(points, d1, d2) -> (n, dn, ddn)``, the
-    normal along a curve and its first two derivatives in the curve parameter; the trajectory
-    then differentiates the orientation rule analytically (else by finite differences).
-    """
+    """A part surface the probe rides on."""
 
     def inward_normal(self, points: ArrayLike) -> NDArray[np.float64]:
         """Unit inward normal (into the material) at surface points, shape (..., 3)."""
+        ...
+
+    def inward_normal_derivatives(
+        self, points: ArrayLike, d1: ArrayLike, d2: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """The inward normal along a curve and its first two derivatives in the curve parameter.
+
+        ``points, d1, d2`` are the curve's points and derivatives, shape (..., 3); returns
+        ``(n, dn, ddn)``, each shape (..., 3). The trajectory differentiates the orientation
+        rule with them analytically.
+        """
         ...
 
     def distance(self, points: ArrayLike) -> NDArray[np.float64]:

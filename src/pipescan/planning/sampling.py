@@ -1,0 +1,283 @@
+"""Sampling the timeline on the plan's global grid ``t = k T_S``, in bounded blocks.
+
+Path segments: ``s(t)`` from the jerk-limited profile, ``u(s)`` from the exact arc-length
+inversion, the task trajectory from the path derivatives (paper eq. 22: ``udot = sdot / |Phi'|``,
+``uddot = (sddot - (Phi' . Phi'') udot^2 / |Phi'|) / |Phi'|``), ``phi`` and its rates from the
+orientation rule, the joint trajectory from the inverse geometric and instantaneous models.
+Joint-space moves: the joint profile, the task samples from the direct models.
+
+A long piece is cut into chunks; each chunk continues from the previous one's last sample
+(the unwrapped ``phi`` and the joint angles), so the samples do not depend on the cut.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from pipescan.geometry.arclength import ArcLengthMethod, parameter_at_arc_length
+from pipescan.kinematics.manipulator import Manipulator
+from pipescan.planning.motion_spec import MotionSpec
+from pipescan.planning.orientation import orientation_from_normal, orientation_rates, tilt_angle
+from pipescan.planning.samples import KIND_CODES, SampleBlock, SegmentTiming
+from pipescan.planning.segments import PathSegment
+from pipescan.planning.timeline import (
+    CartesianPiece,
+    JointPiece,
+    Piece,
+    check_every_segment_sampled,
+    grid_range,
+    plan_timeline,
+    retract_pieces,
+)
+
+__all__ = ["BLOCK_ROWS", "TrajectoryStream"]
+
+FloatArray = NDArray[np.float64]
+_TWO_PI = 2.0 * np.pi
+
+#: Samples per block (the last block of a plan may be shorter).
+BLOCK_ROWS = 32768
+
+
+@dataclass
+class _Samples:
+    """Samples of one chunk of a piece (``s, x, ... tilt``), per-sample arrays."""
+
+    s: FloatArray
+    x: FloatArray
+    dx: FloatArray
+    ddx: FloatArray
+    q: FloatArray
+    dq: FloatArray
+    ddq: FloatArray
+    u: FloatArray
+    v: FloatArray
+    tilt: FloatArray
+
+
+@dataclass
+class _State:
+    """Where the previous chunk left the manipulator (for continuity across chunks)."""
+
+    q: FloatArray
+    phi: float
+    s: float = 0.0  # distance travelled within the current joint-space move
+    tau: float = 0.0  # local time of the last sample of the current joint-space move
+    speed: float = 0.0  # point speed there
+
+
+def _task_phi(
+    manipulator: Manipulator, piece: CartesianPiece, pos: FloatArray, d1: FloatArray,
+    d2: FloatArray, phi_prev: float,
+) -> tuple[FloatArray, FloatArray, FloatArray]:  # fmt: skip
+    """``phi`` (unwrapped, continuing from ``phi_prev``), ``dphi/du`` and ``d2phi/du2``."""
+    n = pos.shape[0]
+    if piece.fixed_normal is not None:  # touch-down and lift-off hold phi
+        return np.full(n, phi_prev), np.zeros(n), np.zeros(n)
+    normals, n1, n2 = piece.surface.inward_normal_derivatives(pos, d1, d2)
+    phi = np.unwrap(orientation_from_normal(manipulator, pos, normals))
+    phi += _TWO_PI * np.round((phi_prev - phi[0]) / _TWO_PI)
+    phi_u, phi_uu = orientation_rates(manipulator, pos, d1, d2, normals, n1, n2)
+    return phi, phi_u, phi_uu
+
+
+def sample_cartesian(
+    manipulator: Manipulator, piece: CartesianPiece, tau: FloatArray, state: _State, *, end: bool
+) -> _Samples:
+    """Sample a path piece at local times ``tau``, continuing from ``state``.
+
+    With ``end`` the exact end of the piece is sampled too, and ``state`` is left there (the
+    next piece starts from it); otherwise ``state`` is left at the last sample.
+    """
+    taus = np.append(tau, piece.profile.duration) if end else tau
+    p, vel, acc, _ = piece.profile.evaluate(taus)
+    s = np.clip(p[:, 0], 0.0, piece.length)
+    sdot, sddot = vel[:, 0], acc[:, 0]
+    u = parameter_at_arc_length(piece.curve, piece.curve.interval[0], s,
+                                method=ArcLengthMethod.EXACT)  # fmt: skip
+    u = np.clip(u, *piece.curve.interval)
+    pos, d1, d2 = piece.curve.point(u), piece.curve.d1(u), piece.curve.d2(u)
+    speed = np.linalg.norm(d1, axis=-1)
+    udot = sdot / speed
+    uddot = (sddot - np.sum(d1 * d2, axis=-1) * udot**2 / speed) / speed  # paper eq. 22
+    n = len(taus)
+    x, dx, ddx = np.empty((n, 4)), np.empty((n, 4)), np.empty((n, 4))
+    x[:, :3] = pos
+    dx[:, :3] = d1 * udot[:, None]
+    ddx[:, :3] = d2 * (udot**2)[:, None] + d1 * uddot[:, None]
+    phi, phi_u, phi_uu = _task_phi(manipulator, piece, pos, d1, d2, state.phi)
+    x[:, 3] = phi
+    dx[:, 3] = phi_u * udot
+    ddx[:, 3] = phi_uu * udot**2 + phi_u * uddot
+    q = manipulator.inverse_path(x, start=state.q)
+    dq = manipulator.joint_velocity(q, dx)
+    ddq = manipulator.joint_acceleration(q, dq, dx, ddx)
+    normals = (
+        np.broadcast_to(piece.fixed_normal, pos.shape)
+        if piece.fixed_normal is not None
+        else piece.surface.inward_normal(pos)
+    )
+    tilt = tilt_angle(manipulator.transducer_axis(q), normals)
+    m = len(tau)
+    if piece.coordinates is not None:
+        wu, wv = piece.coordinates(u[:m], travelled=s[:m])
+        wu, wv = np.asarray(wu, dtype=float), np.asarray(wv, dtype=float)
+    else:
+        wu, wv = np.full(m, np.nan), np.full(m, np.nan)
+    if n:
+        state.q, state.phi = q[-1], float(x[-1, 3])
+    return _Samples(s[:m], x[:m], dx[:m], ddx[:m], q[:m], dq[:m], ddq[:m], wu, wv, tilt[:m])
+
+
+def sample_joint_move(
+    manipulator: Manipulator, piece: JointPiece, tau: FloatArray, state: _State, *, end: bool
+) -> _Samples:
+    """Sample a joint-space move at local times ``tau``; task samples from the direct models.
+
+    ``s`` is the trapezoidal integral of the point's speed from rest at ``tau = 0``, carried
+    across chunks in ``state``.
+    """
+    q, dq, ddq, _ = piece.profile.evaluate(tau)
+    x = manipulator.forward(q)
+    dx = manipulator.task_velocity(q, dq)
+    ddx = manipulator.task_acceleration(q, dq, ddq)
+    speed = np.linalg.norm(dx[:, :3], axis=-1)
+    times = np.concatenate([[state.tau], tau])
+    speeds = np.concatenate([[state.speed], speed])
+    steps = np.concatenate([[state.s], 0.5 * (speeds[1:] + speeds[:-1]) * np.diff(times)])
+    s = np.cumsum(steps)[1:]
+    if len(tau):
+        state.s, state.tau, state.speed = float(s[-1]), float(tau[-1]), float(speed[-1])
+    if end:
+        target = piece.profile.target
+        state.q, state.phi = target, float(manipulator.forward(target)[3])
+        state.s = state.tau = state.speed = 0.0
+    nan = np.full(len(tau), np.nan)
+    return _Samples(s, x, dx, ddx, q, dq, ddq, nan, nan.copy(), nan.copy())
+
+
+class TrajectoryStream:
+    """A scan's samples as consecutive :class:`SampleBlock` of at most ``rows`` samples.
+
+    Iterate once. The timings of the segments grow in :attr:`timings` as the iteration
+    reaches them; after it, :attr:`timings` holds every segment and :attr:`samples` the count.
+
+    Parameters
+    ----------
+    manipulator : Manipulator
+    segments : sequence of PathSegment
+        The scan path in time order, consecutive segments meeting end to start.
+    motion : MotionSpec
+        Path limits, sample time, home and stand-off distance.
+    rows : int
+        Largest block.
+    progress : callable (done, total), optional
+        Called after each segment is sampled.
+
+    Raises
+    ------
+    InputError
+        No segments (when built).
+    UnreachableError, SingularityError
+        A path or stand-off pose the manipulator cannot reach regularly.
+    ParameterError
+        ``MotionSpec.sample_time`` so long that a segment gets no sample (once the retract is
+        timed, before it is sampled).
+    """
+
+    def __init__(
+        self,
+        manipulator: Manipulator,
+        segments: Sequence[PathSegment],
+        motion: MotionSpec,
+        *,
+        rows: int = BLOCK_ROWS,
+        progress: Callable[[int, int], None] | None = None,
+    ) -> None:
+        self.manipulator = manipulator
+        self.timeline = plan_timeline(manipulator, segments, motion)
+        self.sample_time = motion.sample_time
+        self.rows = max(1, int(rows))
+        self.progress = progress
+        self.timings: list[SegmentTiming] = []
+        self.samples = 0
+        self._pending: list[tuple[int, _Samples]] = []
+        self._pending_rows = 0
+
+    @property
+    def duration(self) -> float:
+        """Total duration [s] (complete after the iteration)."""
+        last = self.timings[-1]
+        return last.start + last.duration
+
+    def __iter__(self) -> Iterator[SampleBlock]:
+        tl = self.timeline
+        state = _State(q=tl.home, phi=tl.phi_standoff)
+        pieces: list[Piece] = list(tl.pieces)
+        n_total = len(pieces) + 2  # the retract moves are timed once the lift-off end is known
+        for i, piece in enumerate(tl.pieces):
+            self.timings.append(tl.timing(i))
+            yield from self._sample_piece(i, piece, state, last=False)
+            if self.progress is not None:
+                self.progress(i + 1, n_total)
+        retract = retract_pieces(tl, state.q)
+        starts = tl.starts[-1] + np.concatenate([[0.0], np.cumsum([m.duration for m in retract])])
+        for move, start in zip(retract, starts[:-1], strict=True):
+            self.timings.append(SegmentTiming(move.kind, move.motion, float(start),
+                                              move.duration, None))  # fmt: skip
+            pieces.append(move)
+        check_every_segment_sampled(self.timings, self.sample_time)
+        n_total = len(pieces)
+        for i in range(len(tl.pieces), n_total):
+            yield from self._sample_piece(i, pieces[i], state, last=i == n_total - 1)
+        if self.progress is not None:
+            self.progress(n_total, n_total)
+        if self._pending_rows:
+            yield self._flush()
+
+    def _sample_piece(
+        self, index: int, piece: Piece, state: _State, *, last: bool
+    ) -> Iterator[SampleBlock]:
+        tm = self.timings[index]
+        ts = self.sample_time
+        k0, k1 = grid_range(tm.start, tm.start + tm.duration, ts, last=last)
+        k = k0
+        while True:
+            room = self.rows - self._pending_rows
+            stop = min(k1, k + room)
+            tau = np.asarray(np.arange(k, stop) * ts - tm.start, dtype=np.float64)
+            end = stop == k1
+            if isinstance(piece, CartesianPiece):
+                smp = sample_cartesian(self.manipulator, piece, tau, state, end=end)
+            else:
+                smp = sample_joint_move(self.manipulator, piece, tau, state, end=end)
+            if len(tau):
+                self._pending.append((index, smp))
+                self._pending_rows += len(tau)
+            if self._pending_rows >= self.rows:
+                yield self._flush()
+            if end:
+                return
+            k = stop
+
+    def _flush(self) -> SampleBlock:
+        parts = self._pending
+        counts = [len(p.s) for _, p in parts]
+        seg = np.repeat(np.array([i for i, _ in parts], dtype=np.int64), counts)
+        codes = np.array([KIND_CODES.index(tm.kind) for tm in self.timings], dtype=np.int64)
+        n = self._pending_rows
+        block = SampleBlock(
+            self.samples,
+            t=np.arange(self.samples, self.samples + n, dtype=np.float64) * self.sample_time,
+            segment=seg,
+            kind=codes[seg],
+            **{name: np.concatenate([getattr(p, name) for _, p in parts])
+               for name in ("s", "x", "dx", "ddx", "q", "dq", "ddq", "u", "v", "tilt")},
+        )  # fmt: skip
+        self.samples += n
+        self._pending, self._pending_rows = [], 0
+        return block

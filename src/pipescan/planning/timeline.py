@@ -1,0 +1,271 @@
+"""The timeline of a scan: the pieces of motion in time order, each with its profile.
+
+A scan path (the ordered :class:`~pipescan.planning.segments.PathSegment` tuple of
+:func:`pipescan.planning.scan.build_scan`) is moved through in five parts, each from rest to rest:
+
+1. approach: joint-space moves from ``home`` to the stand-off configuration, the inverse of the
+   pose ``standoff`` metres off the surface along the outward normal above the first path point,
+   with ``phi`` from the orientation rule at that point;
+2. touch-down: a straight line along the normal onto the first path point (``phi`` held);
+3. the scan's path segments, in order;
+4. lift-off: the straight line back up the normal at the last path point;
+5. retract: joint-space moves back to ``home``.
+
+Cartesian pieces are timed by a 1-D jerk-limited profile of their arc length, joint-space moves
+by a 4-DoF time-synchronized profile under the joint limits. The retract starts from the
+lift-off's end configuration, so it is timed once the lift-off has been sampled
+(:func:`retract_pieces`); every other piece is known before any sample is taken.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from pipescan.errors import InputError, ParameterError
+from pipescan.geometry.curves import Curve, Line
+from pipescan.kinematics.manipulator import Manipulator
+from pipescan.planning.motion_spec import MotionSpec
+from pipescan.planning.orientation import orientation_from_normal
+from pipescan.planning.profile import MotionProfile, joint_move, path_profile
+from pipescan.planning.samples import MotionKind, SegmentTiming
+from pipescan.planning.segments import PathSegment, SegmentKind, Surface, WeldCoordinates
+
+__all__ = [
+    "CartesianPiece",
+    "JointPiece",
+    "Piece",
+    "Timeline",
+    "plan_timeline",
+    "retract_pieces",
+    "grid_range",
+    "check_every_segment_sampled",
+]
+
+FloatArray = NDArray[np.float64]
+Limits = tuple[FloatArray, FloatArray, FloatArray]
+
+
+@dataclass(frozen=True)
+class CartesianPiece:
+    """A move along a curve, timed by the jerk-limited profile of its arc length.
+
+    ``coordinates`` is None for touch-down and lift-off; those lines hold ``phi`` and take the
+    tilt against ``fixed_normal``, the normal they run along.
+    """
+
+    kind: SegmentKind
+    curve: Curve
+    length: float
+    surface: Surface
+    profile: MotionProfile
+    coordinates: WeldCoordinates | None = None
+    fixed_normal: FloatArray | None = None
+
+    @property
+    def duration(self) -> float:
+        return self.profile.duration
+
+    @property
+    def motion(self) -> MotionKind:
+        return MotionKind.CARTESIAN
+
+
+@dataclass(frozen=True)
+class JointPiece:
+    """A joint-space move (an approach or retract transit)."""
+
+    kind: SegmentKind
+    profile: MotionProfile
+
+    @property
+    def duration(self) -> float:
+        return self.profile.duration
+
+    @property
+    def motion(self) -> MotionKind:
+        return MotionKind.JOINT_SPACE
+
+
+Piece = CartesianPiece | JointPiece
+
+
+@dataclass(frozen=True)
+class Timeline:
+    """The pieces before the retract, with what the retract and the sampling need.
+
+    Attributes
+    ----------
+    pieces : tuple of Piece
+        Approach moves, touch-down, the scan segments and lift-off, in time order.
+    starts : ndarray, shape (len(pieces) + 1,) [s]
+        Start time of each piece, and the end of the lift-off last.
+    home : ndarray, shape (4,)
+        The configuration the plan starts from and returns to.
+    phi_standoff : float [rad]
+        ``phi`` at the stand-off pose (continuous with ``home``).
+    limits : (velocity, acceleration, jerk)
+        The joint limits, shape (4,) each.
+    sample_time : float [s]
+    """
+
+    pieces: tuple[Piece, ...]
+    starts: FloatArray
+    home: FloatArray
+    phi_standoff: float
+    limits: Limits
+    sample_time: float
+
+    def timing(self, i: int) -> SegmentTiming:
+        """The :class:`SegmentTiming` of piece ``i``."""
+        p = self.pieces[i]
+        length = p.length if isinstance(p, CartesianPiece) else None
+        return SegmentTiming(p.kind, p.motion, float(self.starts[i]), p.duration, length)
+
+
+def _limits(manipulator: Manipulator) -> Limits:
+    lim = manipulator.limits
+    return (
+        np.asarray(lim.velocity, dtype=float),
+        np.asarray(lim.acceleration, dtype=float),
+        np.asarray(lim.jerk, dtype=float),
+    )
+
+
+def _transit_moves(
+    q_from: FloatArray, q_to: FloatArray, home: FloatArray, *, theta1_first: bool, limits: Limits
+) -> list[MotionProfile]:
+    """The joint-space moves between ``home`` and a stand-off configuration, clear of the pipes.
+
+    ``theta1`` turns alone while the arm holds the home posture (``theta2, d3, theta4`` of
+    ``home``, which parks the probe clear of the work), and the posture changes at a fixed
+    azimuth: for the approach (``theta1_first``) turn first, then change the posture; for the
+    retract the reverse. Moves of zero length are left out; when both are (the stand-off pose is
+    ``home`` itself), the one direct move is kept so that the segment list stays the same shape.
+    """
+    via = np.concatenate([[q_to[0] if theta1_first else q_from[0]], home[1:]])
+    waypoints = [np.asarray(q_from, dtype=float), via, np.asarray(q_to, dtype=float)]
+    moves = [
+        joint_move(a, b, *limits)
+        for a, b in zip(waypoints[:-1], waypoints[1:], strict=True)
+        if np.max(np.abs(b - a)) > 1e-12
+    ]
+    return moves or [joint_move(waypoints[0], waypoints[-1], *limits)]
+
+
+def _theta1_turn_offset(
+    manipulator: Manipulator, segments: Sequence[PathSegment], theta1_start: float
+) -> float:
+    """The multiple of ``2 pi`` to add to the scan's starting ``theta1`` so that it fits the limits.
+
+    The scan's ``theta1`` trace is estimated from a few points per segment (unwrapped in time
+    order). Of the shifts ``2 pi k`` that keep the whole trace inside the ``theta1`` position
+    limits, the one nearest ``k = 0`` is taken; when none fits, ``0`` (the checks then report
+    the violation).
+    """
+    pts = np.concatenate([seg.curve.point(np.linspace(*seg.curve.interval, 9)) for seg in segments])
+    trace = np.unwrap(manipulator.arm_azimuth(pts))
+    trace += theta1_start - trace[0]
+    lo, hi = float(trace.min()), float(trace.max())
+    t_min = float(manipulator.limits.position_min[0])
+    t_max = float(manipulator.limits.position_max[0])
+    for k in sorted(range(-3, 4), key=abs):
+        shift = 2.0 * np.pi * k
+        if t_min <= lo + shift and hi + shift <= t_max:
+            return shift
+    return 0.0
+
+
+def plan_timeline(
+    manipulator: Manipulator, segments: Sequence[PathSegment], motion: MotionSpec
+) -> Timeline:
+    """Time every piece of a scan but the retract.
+
+    Raises
+    ------
+    InputError
+        No segments.
+    UnreachableError, SingularityError
+        A stand-off pose the manipulator cannot reach regularly.
+    """
+    if not segments:
+        raise InputError("scan: the scan path has no segments")
+    home = np.asarray(motion.home, dtype=float)
+    limits = _limits(manipulator)
+
+    def timed(length: float) -> MotionProfile:
+        return path_profile(length, motion.speed, motion.acceleration, motion.jerk)
+
+    first, last = segments[0], segments[-1]
+    p_first = first.curve.point(first.curve.interval[0])
+    n_first = first.surface.inward_normal(p_first)
+    p_last = last.curve.point(last.curve.interval[1])
+    n_last = last.surface.inward_normal(p_last)
+    phi_first = float(orientation_from_normal(manipulator, p_first, n_first))
+    standoff_x = np.append(p_first - motion.standoff * n_first, phi_first)
+    q_standoff = np.asarray(manipulator.inverse(standoff_x, near=home), dtype=float)
+    q_standoff[0] += _theta1_turn_offset(manipulator, segments, float(q_standoff[0]))
+    phi_standoff = float(manipulator.forward(q_standoff)[3])  # phi_first + 2 pi k, near home
+
+    touch = Line(standoff_x[:3], p_first)
+    lift = Line(p_last, p_last - motion.standoff * n_last)
+    approach = _transit_moves(home, q_standoff, home, theta1_first=True, limits=limits)
+    pieces: list[Piece] = [JointPiece(SegmentKind.APPROACH, m) for m in approach]
+    pieces.append(CartesianPiece(SegmentKind.APPROACH, touch, touch.length, first.surface,
+                                 timed(touch.length), fixed_normal=n_first))  # fmt: skip
+    for seg in segments:
+        length = float(seg.length)
+        pieces.append(CartesianPiece(seg.kind, seg.curve, length, seg.surface, timed(length),
+                                     coordinates=seg.coordinates))  # fmt: skip
+    pieces.append(CartesianPiece(SegmentKind.RETRACT, lift, lift.length, last.surface,
+                                 timed(lift.length), fixed_normal=n_last))  # fmt: skip
+    starts = np.concatenate([[0.0], np.cumsum([p.duration for p in pieces])])
+    return Timeline(tuple(pieces), starts, home, phi_standoff, limits, motion.sample_time)
+
+
+def retract_pieces(timeline: Timeline, q_end: FloatArray) -> tuple[JointPiece, ...]:
+    """The retract moves from the lift-off's end configuration ``q_end`` back to ``home``."""
+    moves = _transit_moves(q_end, timeline.home, timeline.home, theta1_first=False,
+                           limits=timeline.limits)  # fmt: skip
+    return tuple(JointPiece(SegmentKind.RETRACT, m) for m in moves)
+
+
+def grid_range(start: float, end: float, sample_time: float, *, last: bool) -> tuple[int, int]:
+    """Grid indices ``k0 <= k < k1`` of the samples ``k T_S`` in ``[start, end)``.
+
+    The plan's last segment (``last``) also takes the first sample at or after ``end``.
+    """
+    k0 = int(np.ceil(start / sample_time - 1e-9))
+    k1 = int(np.ceil(end / sample_time - 1e-9)) + (1 if last else 0)
+    return k0, max(k0, k1)
+
+
+def check_every_segment_sampled(timings: Sequence[SegmentTiming], sample_time: float) -> None:
+    """Refuse a sample time so long that a segment falls between two grid points.
+
+    Such a segment would be missing from the files and from every check, so the plan could pass
+    checks that were never made.
+
+    Raises
+    ------
+    ParameterError
+        ``MotionSpec.sample_time``, naming how many segments get no sample and the first.
+    """
+    n = len(timings)
+    missing = [
+        i
+        for i, tm in enumerate(timings)
+        if np.subtract(*grid_range(tm.start, tm.start + tm.duration, sample_time,
+                                   last=i == n - 1)[::-1]) == 0  # fmt: skip
+    ]
+    if missing:
+        k = missing[0]
+        raise ParameterError(
+            "MotionSpec", "sample_time", sample_time,
+            f"must be short enough that every segment gets a sample; {len(missing)} of {n} get "
+            f"none, the first segment {k} ({timings[k].kind.value}, "
+            f"{timings[k].duration:.6g} s long)",
+        )  # fmt: skip
