@@ -25,7 +25,7 @@ from typing import Annotated, Any, Literal, TypeVar
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from pipescan.errors import ConfigError, PipescanError
+from pipescan.errors import ConfigError, ParameterError, PipescanError, short_repr
 from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
 from pipescan.geometry.welds import (
     WELD_TYPES,
@@ -48,6 +48,7 @@ __all__ = [
     "example_config",
     "WELD_TYPE_NAMES",
     "TABLES",
+    "as_config_error",
 ]
 
 #: The weld types, as the config's ``weld.type`` words.
@@ -425,3 +426,28 @@ def example_config(weld_type: str, pattern: str = "meander") -> str:
         raise _config_error("scan.pattern", f"example {weld_type}.toml has no '{marker}' line")
     # padded to the marker's width, so the line's comment stays in its column
     return text.replace(marker, f'pattern = "{pattern}"'.ljust(len(marker)), 1)
+
+
+# --------------------------------------------------------------------------------------------
+# parameter errors found while planning
+# --------------------------------------------------------------------------------------------
+_OWNER_TABLES: dict[str, str] = {
+    "ScanSpec": "scan", "MotionSpec": "motion", "Design": "design", "JointLimits": "limits",
+    "ChecksSpec": "checks", "CircumferentialWeld": "weld", "LongitudinalWeld": "weld",
+    "ElbowWeld": "weld", "BranchWeld": "weld",
+}  # fmt: skip
+_PARAMETER_KEYS: dict[tuple[str, str], str] = {("MotionSpec", "standoff"): "scan.standoff"}
+
+
+def as_config_error(exc: ParameterError) -> ConfigError:
+    """A domain object's :class:`ParameterError` as the one-line ConfigError naming its key.
+
+    ``MotionSpec.sample_time = 5.0: ...`` becomes ``motion.sample_time = 5.0: ...``. An owner
+    that no table holds keeps its own name.
+    """
+    key = _PARAMETER_KEYS.get((exc.owner, exc.parameter))
+    if key is None:
+        table = _OWNER_TABLES.get(exc.owner, exc.owner)
+        key = f"{table}.{exc.parameter}"
+    where = key if exc.index is None else f"{key}[{exc.index}]"
+    return _config_error(key, f"{where} = {short_repr(exc.value)}: {exc.rule}")

@@ -1,29 +1,31 @@
 """The product's main job: a config becomes a scan path, a timed trajectory and a report.
 
-``plan_scan(config)`` runs the pipeline of ``DESIGN.md`` one way: weld + scan spec -> path
-segments (:func:`pipescan.planning.scan.build_scan`) -> timed task and joint trajectory
-(:func:`pipescan.planning.trajectory.build_trajectory`) -> checks
-(:func:`pipescan.planning.checks.check_trajectory`).
-Nothing is written here; :mod:`pipescan.io.export` and the CLI write the files.
+The pipeline runs one way: weld + scan spec -> path segments
+(:func:`pipescan.planning.scan.build_scan`) -> the timed task and joint samples, block by block
+(:class:`pipescan.planning.sampling.TrajectoryStream`) -> checks
+(:class:`pipescan.planning.checks.PlanChecks`) and any block sinks (file writers).
+
+:func:`plan_scan` collects the blocks into one in-memory :class:`Plan`; :func:`stream_plan`
+hands them to sinks and holds no whole-plan array. Nothing is written here; :mod:`pipescan.io`
+writes the files.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
 
-import numpy as np
-
-from pipescan.errors import ConfigError, SingularityError, UnreachableError
+from pipescan.errors import PipescanError, SingularityError, UnreachableError
 from pipescan.geometry.welds import Weld
 from pipescan.kinematics.manipulator import Manipulator
-from pipescan.planning.checks import Report, check_trajectory
+from pipescan.planning.checks import PlanChecks, Report, SpacingSummary
 from pipescan.planning.plan_config import PlanConfig
+from pipescan.planning.samples import BlockSink, MotionKind, SampleBlock, SegmentTiming
+from pipescan.planning.sampling import TrajectoryStream
 from pipescan.planning.scan import ScanPath, build_scan
-from pipescan.planning.trajectory import Trajectory, build_trajectory
+from pipescan.planning.trajectory import Trajectory, collect_trajectory
 
-__all__ = ["Plan", "plan_scan", "spacing_summary"]
+__all__ = ["Plan", "StreamedPlan", "plan_scan", "stream_plan", "spacing_summary"]
 
 
 @dataclass(frozen=True)
@@ -39,7 +41,8 @@ class Plan:
     path : ScanPath
         The scan path (segments without approach and retract).
     trajectory : Trajectory
-        The timed trajectory, approach and retract included.
+        The timed trajectory, approach and retract included (for a streamed plan's pictures,
+        possibly thinned: see :class:`pipescan.planning.decimate.DecimatingSink`).
     report : Report
         Measurements, violations and the inputs as used.
     """
@@ -57,99 +60,141 @@ class Plan:
         return self.report.ok
 
 
-def spacing_summary(path: ScanPath, method: str) -> dict[str, Any]:
-    """The report's ``spacing`` object: ``method, d_m, e_abs_m, e_rel_pct, closing_gap_m``.
+@dataclass(frozen=True)
+class StreamedPlan:
+    """What :func:`stream_plan` returns: everything of a plan but its samples.
+
+    Attributes
+    ----------
+    config : PlanConfig
+    path : ScanPath
+    timings : tuple of SegmentTiming
+        Every segment, in time order.
+    report : Report
+    """
+
+    config: PlanConfig
+    path: ScanPath
+    timings: tuple[SegmentTiming, ...]
+    report: Report
+
+    @property
+    def ok(self) -> bool:
+        """True if the plan passes every check."""
+        return self.report.ok
+
+    def with_trajectory(self, trajectory: Trajectory) -> Plan:
+        """The :class:`Plan` with ``trajectory`` (the samples kept by a sink)."""
+        cfg = self.config
+        return Plan(cfg, cfg.manipulator, cfg.weld, self.path, trajectory, self.report)
+
+
+def spacing_summary(path: ScanPath, method: str) -> SpacingSummary:
+    """The report's ``spacing``: ``method, d_m, e_abs_m, e_rel_pct, closing_gap_m``.
 
     For a simple scan (no sweeps) the numbers are None.
     """
     sp = path.spacing
     if sp is None:
-        return {"method": method, "d_m": None, "e_abs_m": None, "e_rel_pct": None,
-                "closing_gap_m": None}  # fmt: skip
-    closing = getattr(sp, "closing_gap", None)
-    return {
-        "method": method,
-        "d_m": float(sp.d),
-        "e_abs_m": float(sp.e_abs),
-        "e_rel_pct": float(sp.e_rel_pct),
-        "closing_gap_m": None if closing is None else float(closing),
-    }
+        return SpacingSummary(method)
+    return SpacingSummary(method, float(sp.d), float(sp.e_abs), float(sp.e_rel_pct),
+                          float(sp.closing_gap))  # fmt: skip
 
 
-def _check_every_segment_sampled(trajectory: Trajectory) -> None:
-    """Refuse a sample time so long that a segment falls between two grid points.
-
-    Such a segment would be missing from the CSV and from every check, so the plan could pass
-    checks that were never made.
-    """
-    missing = np.setdiff1d(np.arange(trajectory.segments), trajectory.segment)
-    if missing.size:
-        k = int(missing[0])
-        err = ConfigError(
-            "",
-            f"motion.sample_time = {trajectory.sample_time!r}: must be short enough that every "
-            f"segment gets a sample; {missing.size} of {trajectory.segments} get none, the "
-            f"first segment {k} ({trajectory.kinds[k].value}, "
-            f"{float(trajectory.segment_duration[k]):.6g} s long)",
+def _explained(exc: UnreachableError | SingularityError, zk: float) -> PipescanError:
+    """An unreachable or singular pose's error, with what to change."""
+    if isinstance(exc, UnreachableError):
+        return UnreachableError(
+            f"{exc}; the scan passes inside the type-1 cylinder X^2 + Y^2 = zk^2 "
+            f"(|Design.zk| = {abs(zk):g} m), which the transducer cannot reach: a smaller "
+            "Design.zk or a weld farther from the clamped pipe's axis"
         )
-        err.key = "motion.sample_time"
-        raise err
+    return SingularityError(
+        f"{exc}; the scan (or its approach) meets a singular configuration: change the "
+        "design or the weld's position (the weld, MotionSpec.standoff, MotionSpec.home)"
+    )
 
 
-def plan_scan(config: PlanConfig, *, progress: Callable[[int, int], None] | None = None) -> Plan:
-    """Plan a scan: path, trajectory and checks.
+def _run(
+    config: PlanConfig,
+    sinks: Sequence[BlockSink],
+    progress: Callable[[int, int], None] | None,
+) -> StreamedPlan:
+    path = build_scan(config.weld, config.scan)
+    manipulator = config.manipulator
+    checks = PlanChecks(manipulator, config.checks, config.motion.sample_time, config.weld)
+    motions: list[MotionKind] = []
+    try:
+        stream = TrajectoryStream(manipulator, path.segments, config.motion, progress=progress)
+        for block in stream:
+            motions.extend(tm.motion for tm in stream.timings[len(motions) :])
+            checks.update(block, motions)
+            for sink in sinks:
+                sink.write(block)
+    except (UnreachableError, SingularityError) as exc:
+        raise _explained(exc, manipulator.design.zk) from exc
+    report = checks.report(
+        duration=stream.duration,
+        segments=len(stream.timings),
+        path_length=path.length,
+        spacing=spacing_summary(path, config.scan.method.value),
+        inputs=config.tables,
+    )
+    return StreamedPlan(config, path, tuple(stream.timings), report)
+
+
+def stream_plan(
+    config: PlanConfig,
+    sinks: Sequence[BlockSink] = (),
+    *,
+    progress: Callable[[int, int], None] | None = None,
+) -> StreamedPlan:
+    """Plan a scan and hand its samples to ``sinks`` block by block, holding no whole-plan array.
 
     Parameters
     ----------
     config : PlanConfig
         From :func:`pipescan.io.config.load_config`.
+    sinks : sequence of BlockSink
+        Each gets every block, in time order (file writers, a picture's sample keeper).
     progress : callable (done, total), optional
         Called as the trajectory's segments are sampled.
 
     Returns
     -------
-    Plan
+    StreamedPlan
+        The report, the path and the segment timings.
 
     Raises
     ------
-    ConfigError
-        A geometrically impossible scan (naming the key, e.g. ``scan.sweep_length``), or a
-        ``motion.sample_time`` longer than a segment (which then gets no sample).
+    ParameterError
+        A geometrically impossible scan (naming the parameter, e.g. ``ScanSpec.sweep_length``),
+        or a ``MotionSpec.sample_time`` longer than a segment (which then gets no sample); the
+        config layer's :func:`pipescan.io.config.as_config_error` names the file key.
     UnreachableError, SingularityError
         A path the manipulator cannot follow at all (no regular inverse).
     """
-    path = build_scan(config.weld, config.scan)
-    try:
-        trajectory = build_trajectory(
-            config.manipulator, path.segments, config.motion, progress=progress
-        )
-    except UnreachableError as exc:
-        zk = config.manipulator.design.zk
-        raise UnreachableError(
-            f"{exc}; the scan passes inside the type-1 cylinder X^2 + Y^2 = design.zk^2 "
-            f"(|design.zk| = {abs(zk):g} m), which the transducer cannot reach: a smaller "
-            "design.zk or a weld farther from the clamped pipe's axis"
-        ) from exc
-    except SingularityError as exc:
-        raise SingularityError(
-            f"{exc}; the scan (or its approach) meets a singular configuration: change the "
-            "[design] or the weld's position ([weld], scan.standoff, motion.home)"
-        ) from exc
-    _check_every_segment_sampled(trajectory)
-    report = check_trajectory(
-        trajectory,
-        config.manipulator,
-        config.checks,
-        path_length=path.length,
-        spacing=spacing_summary(path, config.scan.method.value),
-        inputs=config.tables,
-        part=config.weld,
-    )
-    return Plan(
-        config=config,
-        manipulator=config.manipulator,
-        weld=config.weld,
-        path=path,
-        trajectory=trajectory,
-        report=report,
-    )
+    return _run(config, sinks, progress)
+
+
+class _Collector:
+    def __init__(self) -> None:
+        self.blocks: list[SampleBlock] = []
+
+    def write(self, block: SampleBlock) -> None:
+        self.blocks.append(block)
+
+
+def plan_scan(config: PlanConfig, *, progress: Callable[[int, int], None] | None = None) -> Plan:
+    """Plan a scan: path, trajectory and checks, the whole trajectory in memory.
+
+    Parameters and errors as :func:`stream_plan`.
+
+    Returns
+    -------
+    Plan
+    """
+    keep = _Collector()
+    streamed = _run(config, (keep,), progress)
+    trajectory = collect_trajectory(keep.blocks, streamed.timings, config.motion.sample_time)
+    return streamed.with_trajectory(trajectory)

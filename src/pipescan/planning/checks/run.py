@@ -1,0 +1,158 @@
+"""All the checks of a plan, fed block by block, and the :class:`Report` they make."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+from pipescan.kinematics.manipulator import Manipulator
+from pipescan.planning.checks.clearance import ClearanceCheck, Part
+from pipescan.planning.checks.joints import JointPositionCheck, joint_rate_checks
+from pipescan.planning.checks.margins import SingularityCheck
+from pipescan.planning.checks.report import Jsonable, Report, SpacingSummary, Violation
+from pipescan.planning.checks.tilt import TiltCheck
+from pipescan.planning.checks.worst import Check
+from pipescan.planning.checks_spec import ChecksSpec
+from pipescan.planning.samples import MotionKind, SampleBlock
+from pipescan.planning.trajectory import Trajectory
+
+__all__ = ["PlanChecks", "check_trajectory", "spacing_violation"]
+
+
+def spacing_violation(spacing: SpacingSummary | None, limit: float) -> Violation | None:
+    """The whole-plan ``spacing`` check: the worst sweep-gap error ``e_abs`` at most ``limit``."""
+    e_abs = None if spacing is None else spacing.e_abs_m
+    if spacing is None or e_abs is None or not math.isfinite(e_abs) or e_abs <= limit:
+        return None
+    return Violation(
+        check="spacing", segment=None, t=None, value=float(e_abs), limit=limit,
+        message=(
+            f"spacing: worst sweep-gap error e_abs = {e_abs:.6g} m breaks the limit "
+            f"{limit:.6g} m (method {spacing.method})"
+        ),
+    )  # fmt: skip
+
+
+class PlanChecks:
+    """Every check of a plan, fed its blocks in time order.
+
+    Parameters
+    ----------
+    manipulator : Manipulator
+        Its design (for the singularity margins) and joint limits.
+    checks : ChecksSpec
+        The thresholds.
+    sample_time : float
+        ``T_S`` [s] (for the jerk).
+    part : Part, optional
+        The weld's pipes as solids: the probe point must stay outside them during the
+        joint-space moves (check ``clearance``); without it that check is skipped.
+    """
+
+    def __init__(
+        self,
+        manipulator: Manipulator,
+        checks: ChecksSpec,
+        sample_time: float,
+        part: Part | None = None,
+    ) -> None:
+        self.spec = checks
+        self.position = JointPositionCheck(manipulator.limits)
+        self.velocity, self.acceleration, self.jerk = joint_rate_checks(manipulator.limits,
+                                                                        sample_time)  # fmt: skip
+        self.singularity = SingularityCheck(manipulator.design, checks.min_d3, checks.min_rho)
+        self.tilt = TiltCheck(checks.tilt_limit_deg)
+        self.clearance = None if part is None else ClearanceCheck(part)
+        self.samples = 0
+
+    @property
+    def all(self) -> tuple[Check, ...]:
+        """The checks, in the order their violations are listed before sorting by time."""
+        rest: tuple[Check, ...] = () if self.clearance is None else (self.clearance,)
+        return (self.position, self.velocity, self.acceleration, self.jerk, self.singularity,
+                self.tilt, *rest)  # fmt: skip
+
+    def update(self, block: SampleBlock, motions: Sequence[MotionKind]) -> None:
+        """Take the next block; ``motions[i]`` is how segment ``i`` moves."""
+        for check in self.all:
+            check.update(block, motions)
+        self.samples += len(block)
+
+    def report(
+        self,
+        *,
+        duration: float,
+        segments: int,
+        path_length: float,
+        spacing: SpacingSummary | None = None,
+        inputs: Mapping[str, Jsonable] | None = None,
+    ) -> Report:
+        """The report of everything fed so far."""
+        violations = [v for check in self.all for v in check.violations()]
+        extra = spacing_violation(spacing, self.spec.max_spacing_error)
+        if extra is not None:
+            violations.append(extra)
+        violations.sort(key=lambda v: (v.t if v.t is not None else -1.0, v.check))
+        sing, tilt = self.singularity, self.tilt
+        return Report(
+            ok=not violations,
+            violations=tuple(violations),
+            duration_s=float(duration),
+            path_length_m=float(path_length),
+            samples=self.samples,
+            segments=segments,
+            min_d3_m=sing.min_d3_m,
+            min_rho_m=sing.min_rho_m,
+            min_distance_type1_m=sing.min_distance_type1_m,
+            min_distance_type2_m=sing.min_distance_type2_m,
+            max_tilt_deg=tilt.max_tilt_deg,
+            max_tilt_t_s=tilt.max_tilt_t_s,
+            max_tilt_segment=tilt.max_tilt_segment,
+            max_abs_dq=tuple(float(v) for v in self.velocity.max_abs),
+            max_abs_ddq=tuple(float(v) for v in self.acceleration.max_abs),
+            max_abs_dddq=tuple(float(v) for v in self.jerk.max_abs),
+            spacing={} if spacing is None else spacing.to_dict(),
+            inputs=dict(inputs or {}),
+            min_transit_clearance_m=None if self.clearance is None
+            else self.clearance.min_clearance_m,
+        )  # fmt: skip
+
+
+def check_trajectory(
+    trajectory: Trajectory,
+    manipulator: Manipulator,
+    checks: ChecksSpec,
+    *,
+    path_length: float,
+    spacing: SpacingSummary | None = None,
+    inputs: Mapping[str, Jsonable] | None = None,
+    part: Part | None = None,
+) -> Report:
+    """Measure an in-memory trajectory against the joint limits and the checks' thresholds.
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+    manipulator : Manipulator
+        Its design (for the singularity margins) and joint limits.
+    checks : ChecksSpec
+    path_length : float
+        Length of the scan path without approach and retract [m].
+    spacing : SpacingSummary, optional
+        The sweep spacing; its ``e_abs_m`` is held to ``checks.max_spacing_error``.
+    inputs : mapping, optional
+        The inputs as used (``design, limits, weld, scan, motion, checks``), copied into the
+        report.
+    part : Part, optional
+        The weld's pipes as solids, for the ``clearance`` check (reported as
+        ``min_transit_clearance_m``); without it the check is skipped and the key is null.
+
+    Returns
+    -------
+    Report
+    """
+    run = PlanChecks(manipulator, checks, trajectory.sample_time, part)
+    for block in trajectory.blocks():
+        run.update(block, trajectory.motions)
+    return run.report(duration=trajectory.duration, segments=trajectory.segments,
+                      path_length=path_length, spacing=spacing, inputs=inputs)  # fmt: skip
