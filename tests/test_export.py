@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from pipescan.io import export
+from pipescan.io import trajectory_csv
 from pipescan.io.config import config_from_dict
 from pipescan.io.export import CSV_COLUMNS, write_report_json, write_trajectory_csv
 from pipescan.planning.planner import plan_scan
@@ -57,21 +57,22 @@ def test_csv_empty_uv_only_on_approach_and_retract(plan, tmp_path):
 
 
 def test_csv_is_written_in_chunks_and_atomically(plan, tmp_path, monkeypatch):
-    monkeypatch.setattr(export, "CSV_CHUNK_ROWS", 100)
+    monkeypatch.setattr(trajectory_csv, "CSV_CHUNK_ROWS", 100)
     target = tmp_path / "t.csv"
     write_trajectory_csv(plan.trajectory, target)
     full = target.read_text()
     assert full.count("\n") == len(plan.trajectory) + 1
     calls = {"n": 0}
-    real = export._csv_rows
+    real = trajectory_csv.write_csv_rows
 
-    def failing(tr, a, b):
+    def failing(block, fh):
+        assert len(block) <= 100  # written in chunks
         calls["n"] += 1
         if calls["n"] == 3:
             raise RuntimeError("disk full")
-        return real(tr, a, b)
+        return real(block, fh)
 
-    monkeypatch.setattr(export, "_csv_rows", failing)
+    monkeypatch.setattr(trajectory_csv, "write_csv_rows", failing)
     with pytest.raises(RuntimeError, match="disk full"):
         write_trajectory_csv(plan.trajectory, target)
     assert target.read_text() == full  # the old file untouched

@@ -1,9 +1,11 @@
 """`pipescan` sub-commands: ``plan`` and ``example-config``.
 
-``pipescan plan [CONFIG] [-o DIR] [--no-plots] [--animate FILE.gif]`` plans the scan of CONFIG
-(the built-in default without it) and writes ``DIR/trajectory.csv``, ``DIR/report.json`` and the
-pictures, only once the whole plan is computed (bad input writes nothing). Exit 0 if the plan
-passes every check, 1 if it violates one (files still written), 2 on bad input.
+``pipescan plan [CONFIG] [-o DIR] [--no-plots] [--binary] [--animate FILE.gif]`` plans the scan of
+CONFIG (the built-in default without it) and writes ``DIR/trajectory.csv`` (and
+``DIR/trajectory.h5``) block by block while planning, then ``DIR/report.json`` and the pictures.
+Every file goes into a staging directory beside ``DIR`` that replaces ``DIR`` whole at the end,
+so ``DIR`` never mixes two runs; bad input leaves nothing. Exit 0 if the plan passes every
+check, 1 if it violates one (files still written), 2 on bad input.
 
 ``pipescan example-config WELD [--pattern simple|meander]`` prints a commented, working config.
 """
@@ -17,7 +19,11 @@ import sys
 from collections import Counter
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from pipescan.planning.plan_config import PlanConfig
+    from pipescan.planning.planner import StreamedPlan
 
 __all__ = ["register"]
 
@@ -43,6 +49,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     )  # fmt: skip
     p.add_argument("--no-plots", action="store_true", help="write no pictures")
     p.add_argument("--animate", metavar="FILE.gif", help="also write an animation of the scan")
+    p.add_argument("--binary", action="store_true",
+                   help="also write trajectory.h5, the trajectory's columns in HDF5")  # fmt: skip
     p.set_defaults(func=_plan)
 
     e = sub.add_parser(
@@ -123,69 +131,127 @@ def _check_animation_path(path: Path, out: Path) -> None:
         raise InputError(f"--animate {str(path)!r}: is a directory")
 
 
-def _plan(args: argparse.Namespace) -> int:
+#: Files a plan directory may hold (besides pictures, ``*.png``, and an animation, ``*.gif``).
+_PLAN_FILES = frozenset({"trajectory.csv", "report.json", "trajectory.h5", "plan.html"})
+
+
+def _check_replaceable(out: Path) -> None:
+    """Refuse an existing output directory that holds anything but a plan's files.
+
+    The plan directory is replaced as a whole, so a directory of other files (``-o .``) must
+    not be taken for one.
+    """
     from pipescan.errors import InputError
-    from pipescan.io.config import load_config
-    from pipescan.io.export import write_report_json, write_trajectory_csv
-    from pipescan.planning.planner import plan_scan
+
+    if not out.is_dir():
+        return
+    for entry in sorted(out.iterdir()):
+        plan_file = entry.name in _PLAN_FILES or entry.suffix.lower() in (".png", ".gif")
+        if not (plan_file and entry.is_file()):
+            raise InputError(
+                f"-o {out}: holds {entry.name!r}, which is not a file of a plan; the plan "
+                "directory is replaced whole: give a new directory, an empty one or a plan's"
+            )
+
+
+def _plan(args: argparse.Namespace) -> int:
+    from pipescan.errors import InputError, ParameterError
+    from pipescan.io import export
+    from pipescan.io.config import as_config_error, load_config
 
     config = load_config(args.config)
     out = Path(args.out)
     _check_output_dir(out)
-    if args.animate:
-        _check_animation_path(Path(args.animate), out)
+    _check_replaceable(out)
+    gif = Path(args.animate) if args.animate else None
+    if gif is not None:
+        _check_animation_path(gif, out)
     update, close = _progress_bar()
+    where = [f"-o {out}"]
+    written: list[Path] = []
     try:
-        plan = plan_scan(config, progress=update)
+        with export.staged_directory(out) as stage:
+            streamed = _write_plan(args, config, stage, out, gif, update, written, where)
+    except ParameterError as exc:
+        raise as_config_error(exc) from None
+    except OSError as exc:
+        if gif is not None and gif in written and gif.parent.resolve() != out.resolve():
+            with contextlib.suppress(OSError):
+                gif.unlink()  # the plan did not land: no animation of it either
+        raise InputError(f"{where[-1]}: cannot write the plan there: {exc.strerror or exc}") from None
     finally:
         close()
-
-    created = [d for d in (out, *out.parents) if not d.exists()]  # deepest first
-    written: list[Path] = []
-    where = f"-o {out}"
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        written.append(write_trajectory_csv(plan.trajectory, out / "trajectory.csv"))
-        written.append(write_report_json(plan.report, out / "report.json"))
-        if not args.no_plots:
-            from pipescan.plotting.plan import write_plan_figures
-
-            written.extend(write_plan_figures(plan, out))
-        if args.animate:
-            from pipescan.plotting.animation import write_animation
-
-            where = f"--animate {args.animate}"
-            written.append(write_animation(plan, Path(args.animate)))
-    except OSError as exc:
-        _remove(written, created)  # bad input leaves no files, not half a plan
-        raise InputError(f"{where}: cannot write the plan there: {exc.strerror or exc}") from None
-    print(_summary(plan, written))
-    return 0 if plan.report.ok else 1
+    print(_summary(streamed, written))
+    return 0 if streamed.report.ok else 1
 
 
-def _remove(files: list[Path], dirs: list[Path]) -> None:
-    """Remove the files this run wrote and the directories it created (deepest first)."""
-    for path in files:
-        with contextlib.suppress(OSError):
-            path.unlink()
-    for d in dirs:
-        with contextlib.suppress(OSError):
-            d.rmdir()  # only if empty: never anything this run did not write
+def _write_plan(
+    args: argparse.Namespace,
+    config: PlanConfig,
+    stage: Path,
+    out: Path,
+    gif: Path | None,
+    progress: Callable[[int, int], None],
+    written: list[Path],
+    where: list[str],
+) -> StreamedPlan:
+    """Plan into the staging directory: CSV (and HDF5) while planning, then report and pictures.
+
+    ``written`` gets the final paths of the files (in ``out``), ``where`` the option whose
+    target is being written (for the error line).
+    """
+    from pipescan.io import export
+    from pipescan.planning import planner
+    from pipescan.planning.decimate import DecimatingSink
+    from pipescan.planning.samples import BlockSink
+
+    pictures = not args.no_plots
+    keep = DecimatingSink() if (pictures or gif is not None) else None
+    with contextlib.ExitStack() as files:
+        csv_file = files.enter_context(open(stage / "trajectory.csv", "wb"))
+        sinks: list[BlockSink] = [export.CsvWriter(csv_file)]
+        if args.binary:
+            from pipescan.io.trajectory_h5 import H5Writer
+
+            sinks.append(files.enter_context(H5Writer(stage / "trajectory.h5",
+                                                      config.motion.sample_time)))  # fmt: skip
+        if keep is not None:
+            sinks.append(keep)
+        streamed = planner.stream_plan(config, sinks, progress=progress)
+    written.append(out / "trajectory.csv")
+    if args.binary:
+        written.append(out / "trajectory.h5")
+    export.write_report_json(streamed.report, stage / "report.json")
+    written.append(out / "report.json")
+    if keep is None:
+        return streamed
+    plan = streamed.with_trajectory(keep.trajectory(streamed.timings, config.motion.sample_time))
+    if pictures:
+        from pipescan.plotting.plan import write_plan_figures
+
+        written.extend(out / p.name for p in write_plan_figures(plan, stage))
+    if gif is not None:
+        from pipescan.plotting.animation import write_animation
+
+        where.append(f"--animate {gif}")
+        inside = gif.parent.resolve() == out.resolve()
+        write_animation(plan, stage / gif.name if inside else gif)
+        written.append(gif)
+    return streamed
 
 
-def _summary(plan: Any, written: list[Path]) -> str:
+def _summary(streamed: StreamedPlan, written: list[Path]) -> str:
     """A short human summary of a plan."""
-    rep = plan.report
-    tr = plan.trajectory
-    cfg = plan.config
-    counts = Counter(k.value for k in tr.kinds)
+    rep = streamed.report
+    cfg = streamed.config
+    counts = Counter(tm.kind.value for tm in streamed.timings)
     parts = ", ".join(f"{n} {kind}" for kind, n in counts.items())
     sp = rep.spacing
     lines = [
         f"pipescan plan: {cfg.weld.weld_type} weld, {cfg.scan.pattern.value} scan on the "
         f"{cfg.side.value} side ({cfg.source})",
         f"  segments  {rep.segments} ({parts})",
-        f"  duration  {rep.duration_s:.2f} s, {rep.samples} samples at T_S = {tr.sample_time:g} s",
+        f"  duration  {rep.duration_s:.2f} s, {rep.samples} samples at T_S = {cfg.motion.sample_time:g} s",
         f"  path      {rep.path_length_m:.4f} m (scan path, without approach and retract)",
         f"  margins   min |d3| = {rep.min_d3_m:.4f} m (>= {cfg.checks.min_d3:g}), "
         f"min |rho| = {rep.min_rho_m:.4f} m (>= {cfg.checks.min_rho:g})",
