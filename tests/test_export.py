@@ -101,3 +101,79 @@ def test_numbers_have_at_least_12_significant_digits(plan, tmp_path):
     x = plan.trajectory.x[:, 0]
     parsed = np.array([float(v) for v in values])
     np.testing.assert_allclose(parsed, x, rtol=5e-12, atol=0)
+
+
+def _csv_table(path):
+    """The CSV read back: {column: array} (kind as words, u/v empty -> NaN)."""
+    lines = path.read_text().splitlines()
+    rows = [ln.split(",") for ln in lines[1:]]
+    out = {}
+    for j, name in enumerate(lines[0].split(",")):
+        col = [r[j] for r in rows]
+        if name == "kind":
+            out[name] = col
+        elif name == "segment":
+            out[name] = np.array([int(c) for c in col])
+        else:
+            out[name] = np.array([float(c) if c else np.nan for c in col])
+    return out
+
+
+def test_binary_trajectory_reads_back_as_the_csv(plan, tmp_path):
+    h5py = pytest.importorskip("h5py")
+    from pipescan.io.trajectory_h5 import COLUMN_UNITS, read_trajectory_h5, write_trajectory_h5
+    from pipescan.planning.samples import KIND_CODES
+
+    csv = _csv_table(write_trajectory_csv(plan.trajectory, tmp_path / "t.csv"))
+    path = write_trajectory_h5(plan.trajectory.blocks(50), tmp_path / "t.h5", 0.004)
+    data = read_trajectory_h5(path)
+    assert list(data) == list(CSV_COLUMNS)
+    words = [k.value for k in KIND_CODES]
+    assert [words[c] for c in data["kind"]] == csv["kind"]
+    np.testing.assert_array_equal(data["segment"], csv["segment"])
+    for name in CSV_COLUMNS:
+        if name in ("kind", "segment"):
+            continue
+        np.testing.assert_array_equal(np.isnan(data[name]), np.isnan(csv[name]), err_msg=name)
+        np.testing.assert_array_equal(data[name], csv[name], err_msg=name)  # shortest repr
+    with h5py.File(path) as f:
+        assert f.attrs["schema"] == "pipescan.trajectory/1"
+        assert f.attrs["samples"] == len(plan.trajectory)
+        assert f.attrs["sample_time_s"] == 0.004
+        assert f["q3"].attrs["unit"] == "m" and f["dq1"].attrs["unit"] == "rad/s"
+        assert f["ddx"].attrs["unit"] == "m/s^2" and f["t"].attrs["unit"] == "s"
+        assert h5py.check_enum_dtype(f["kind"].dtype) == {w: i for i, w in enumerate(words)}
+    assert set(COLUMN_UNITS) == set(CSV_COLUMNS)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv", "t.h5"]  # no temporary left
+
+
+def test_csv_from_blocks_equals_csv_from_the_trajectory(plan, tmp_path):
+    a = write_trajectory_csv(plan.trajectory, tmp_path / "a.csv").read_bytes()
+    b = write_trajectory_csv(plan.trajectory.blocks(33), tmp_path / "b.csv").read_bytes()
+    assert a == b
+
+
+def test_staged_directory_replaces_the_old_one_whole(tmp_path):
+    from pipescan.io.atomic import staged_directory
+
+    out = tmp_path / "deep" / "plan"
+    with staged_directory(out) as stage:
+        assert stage.parent == out.parent and not out.exists()
+        (stage / "a.txt").write_text("one")
+        (stage / "old.png").write_text("picture")
+    assert sorted(p.name for p in out.iterdir()) == ["a.txt", "old.png"]
+    with staged_directory(out) as stage:
+        (stage / "a.txt").write_text("two")
+    assert sorted(p.name for p in out.iterdir()) == ["a.txt"]  # nothing of the old run left
+    assert (out / "a.txt").read_text() == "two"
+    with pytest.raises(RuntimeError, match="boom"):
+        with staged_directory(out) as stage:
+            (stage / "a.txt").write_text("three")
+            raise RuntimeError("boom")
+    assert (out / "a.txt").read_text() == "two"  # the old plan untouched
+    assert sorted(p.name for p in out.parent.iterdir()) == ["plan"]  # no staging left
+    fresh = tmp_path / "new" / "er" / "plan"
+    with pytest.raises(RuntimeError):
+        with staged_directory(fresh):
+            raise RuntimeError("boom")
+    assert not (tmp_path / "new").exists()  # the parents it made are gone again

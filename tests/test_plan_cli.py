@@ -131,6 +131,7 @@ def test_output_path_that_is_a_file_is_bad_input(tmp_path, capsys, monkeypatch, 
         raise AssertionError("planned although the output directory cannot be made")
 
     monkeypatch.setattr(planner, "plan_scan", no_planning)
+    monkeypatch.setattr(planner, "stream_plan", no_planning)
     blocker = tmp_path / "out"
     blocker.write_text("not a directory")
     target = blocker / below if below else blocker
@@ -240,3 +241,69 @@ def test_animation_into_the_new_output_directory_is_accepted(tmp_path, capsys, m
     assert rc == 0, captured.err
     assert (out / "scan.gif").read_bytes() == b"GIF89a"
     assert (out / "trajectory.csv").exists()
+
+
+def _snapshot(d):
+    return {p.name: p.read_bytes() for p in sorted(d.iterdir())}
+
+
+def test_plan_directory_is_replaced_whole(tmp_path, capsys):
+    """A second run replaces the plan directory: nothing of an earlier run is left beside it
+    (the earlier writer left an old run's pictures beside the new trajectory)."""
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "01_overview.png").write_bytes(b"old picture")
+    (out / "trajectory.csv").write_text("old")
+    rc = main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(out)])
+    text = capsys.readouterr().out
+    assert rc == 0
+    assert sorted(p.name for p in out.iterdir()) == ["report.json", "trajectory.csv"]
+    assert (out / "trajectory.csv").read_text().startswith("t,segment,kind")
+    assert str(out / "trajectory.csv") in text and ".staging" not in text
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out", "plan.toml"]  # no leftovers
+
+
+def test_bad_input_found_while_planning_leaves_the_old_plan_untouched(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(out)]) == 0
+    capsys.readouterr()
+    before = _snapshot(out)
+    bad = tmp_path / "bad.toml"
+    bad.write_text(SMALL.format(scan="", checks="") + "[motion]\nsample_time = 5.0\n")
+    rc = main(["plan", str(bad), "--no-plots", "--binary", "-o", str(out)])
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert rc == 2 and len(lines) == 1 and lines[0].startswith("pipescan: error: motion.sample_time")
+    assert captured.out == ""
+    assert _snapshot(out) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml", "out", "plan.toml"]
+
+
+def test_a_directory_of_other_files_is_not_replaced(tmp_path, capsys):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "notes.txt").write_text("keep me")
+    rc = main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(out)])
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(lines) == 1
+    assert re.search(r"-o .*mine: holds 'notes\.txt', which is not a file of a plan", lines[0])
+    assert _snapshot(out) == {"notes.txt": b"keep me"}
+
+
+def test_binary_trajectory_on_request(tmp_path, capsys):
+    pytest.importorskip("h5py")
+    from pipescan.io.trajectory_h5 import read_trajectory_h5
+
+    out = tmp_path / "out"
+    rc = main(["plan", str(_write(tmp_path)), "--no-plots", "--binary", "-o", str(out)])
+    text = capsys.readouterr().out
+    assert rc == 0
+    assert sorted(p.name for p in out.iterdir()) == ["report.json", "trajectory.csv",
+                                                     "trajectory.h5"]  # fmt: skip
+    assert str(out / "trajectory.h5") in text
+    data = read_trajectory_h5(out / "trajectory.h5")
+    report = json.loads((out / "report.json").read_text())
+    assert len(data["t"]) == report["samples"]
+    lines = (out / "trajectory.csv").read_text().splitlines()[1:]
+    q1 = np.array([float(ln.split(",")[CSV_COLUMNS.index("q1")]) for ln in lines])
+    np.testing.assert_array_equal(data["q1"], q1)
