@@ -100,7 +100,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as d:
         cfg = Path(d) / "large.toml"
         cfg.write_text(large_config_text(args.sample_time))
-        plan = _child("--child", "plan", str(cfg), str(Path(d) / "out"), "1" if args.binary else "0")
+        binary = "1" if args.binary else "0"
+        plan = _child("--child", "plan", str(cfg), str(Path(d) / "out"), binary)
         save = _child("--child", "savetxt", str(int(plan["samples"])), str(Path(d) / "s.csv"))
     ratio = plan["wall_s"] / save["wall_s"]
     print(f"large plan: {int(plan['samples'])} samples x 30 columns, CSV {plan['csv_mb']:.0f} MB, "

@@ -63,7 +63,8 @@ def _fresh_rss_mb(out: Path) -> float:
 
 def _baseline_rss_mb() -> float:
     code = ("import numpy\n"
-            "print([ln for ln in open('/proc/self/status') if ln.startswith('VmHWM')][0].split()[1])")
+            "hwm = [ln for ln in open('/proc/self/status') if ln.startswith('VmHWM')]\n"
+            "print(hwm[0].split()[1])")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     return float(proc.stdout) / 1024.0
 

@@ -76,8 +76,8 @@ def split_block(block, sizes):
     for size in [*sizes, len(block)]:
         b = min(len(block), a + size)
         if b > a:
-            out.append(SampleBlock(block.start + a,
-                                   **{f: getattr(block, f)[a:b] for f in SAMPLE_FIELDS}))  # fmt: skip
+            part = {f: getattr(block, f)[a:b] for f in SAMPLE_FIELDS}
+            out.append(SampleBlock(block.start + a, **part))
         a = b
     return out
 

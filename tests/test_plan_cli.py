@@ -273,7 +273,8 @@ def test_bad_input_found_while_planning_leaves_the_old_plan_untouched(tmp_path, 
     rc = main(["plan", str(bad), "--no-plots", "--binary", "-o", str(out)])
     captured = capsys.readouterr()
     lines = captured.err.strip().splitlines()
-    assert rc == 2 and len(lines) == 1 and lines[0].startswith("pipescan: error: motion.sample_time")
+    assert rc == 2 and len(lines) == 1
+    assert lines[0].startswith("pipescan: error: motion.sample_time = 5.0: must be short")
     assert captured.out == ""
     assert _snapshot(out) == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml", "out", "plan.toml"]

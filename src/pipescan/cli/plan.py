@@ -178,7 +178,8 @@ def _plan(args: argparse.Namespace) -> int:
         if gif is not None and gif in written and gif.parent.resolve() != out.resolve():
             with contextlib.suppress(OSError):
                 gif.unlink()  # the plan did not land: no animation of it either
-        raise InputError(f"{where[-1]}: cannot write the plan there: {exc.strerror or exc}") from None
+        reason = exc.strerror or exc
+        raise InputError(f"{where[-1]}: cannot write the plan there: {reason}") from None
     finally:
         close()
     print(_summary(streamed, written))
@@ -251,7 +252,8 @@ def _summary(streamed: StreamedPlan, written: list[Path]) -> str:
         f"pipescan plan: {cfg.weld.weld_type} weld, {cfg.scan.pattern.value} scan on the "
         f"{cfg.side.value} side ({cfg.source})",
         f"  segments  {rep.segments} ({parts})",
-        f"  duration  {rep.duration_s:.2f} s, {rep.samples} samples at T_S = {cfg.motion.sample_time:g} s",
+        f"  duration  {rep.duration_s:.2f} s, {rep.samples} samples at "
+        f"T_S = {cfg.motion.sample_time:g} s",
         f"  path      {rep.path_length_m:.4f} m (scan path, without approach and retract)",
         f"  margins   min |d3| = {rep.min_d3_m:.4f} m (>= {cfg.checks.min_d3:g}), "
         f"min |rho| = {rep.min_rho_m:.4f} m (>= {cfg.checks.min_rho:g})",

@@ -40,7 +40,8 @@ TrajectorySource = Trajectory | Iterable[SampleBlock]
 _WORDS = [k.value for k in KIND_CODES]
 _VECTORS = (("x", ("x", "y", "z", "phi")), ("dx", ("dx", "dy", "dz", "dphi")),
             ("ddx", ("ddx", "ddy", "ddz", "ddphi")), ("q", ("q1", "q2", "q3", "q4")),
-            ("dq", ("dq1", "dq2", "dq3", "dq4")), ("ddq", ("ddq1", "ddq2", "ddq3", "ddq4")))  # fmt: skip
+            ("dq", ("dq1", "dq2", "dq3", "dq4")),
+            ("ddq", ("ddq1", "ddq2", "ddq3", "ddq4")))  # fmt: skip
 
 
 def block_rows(source: TrajectorySource, rows: int) -> Iterator[SampleBlock]:

@@ -67,7 +67,9 @@ class DecimatingSink:
             for idx, ext, blk in parts:
                 self._add(idx, ext, blk)
 
-    def _add(self, index: NDArray[np.int64], extreme: NDArray[np.bool_], block: SampleBlock) -> None:
+    def _add(
+        self, index: NDArray[np.int64], extreme: NDArray[np.bool_], block: SampleBlock
+    ) -> None:
         keep = (index % self.stride == 0) | extreme
         if np.all(keep):
             part = block

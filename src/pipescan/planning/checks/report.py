@@ -6,7 +6,7 @@ import enum
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields
-from typing import Union, cast
+from typing import TypeAlias, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -17,13 +17,15 @@ __all__ = ["REPORT_SCHEMA", "JSONValue", "Jsonable", "SpacingSummary", "Violatio
 REPORT_SCHEMA = "pipescan.report/1"
 
 #: Plain JSON values.
-JSONValue = Union[None, bool, int, float, str, list["JSONValue"], dict[str, "JSONValue"]]
+JSONValue: TypeAlias = (
+    None | bool | int | float | str | list["JSONValue"] | dict[str, "JSONValue"]
+)
 #: What :func:`jsonable` turns into plain JSON: JSON values, NumPy scalars and arrays, enums, and
 #: sequences and mappings of them.
-Jsonable = Union[
-    None, bool, int, float, str, enum.Enum, np.generic, NDArray[np.generic],
-    Sequence["Jsonable"], Mapping[str, "Jsonable"],
-]  # fmt: skip
+Jsonable: TypeAlias = (
+    None | bool | int | float | str | enum.Enum | np.generic | NDArray[np.generic]
+    | Sequence["Jsonable"] | Mapping[str, "Jsonable"]
+)
 
 
 def jsonable(obj: Jsonable | object) -> JSONValue:
