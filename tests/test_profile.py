@@ -141,10 +141,10 @@ def test_path_profile_reaches_end_within_limits(length, v, a, j):
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        (dict(speed=0.0), r"motion\.speed = 0\.0: must be a finite number > 0"),
-        (dict(speed=-1.0), r"motion\.speed"),
-        (dict(acceleration=float("nan")), r"motion\.acceleration"),
-        (dict(jerk=float("inf")), r"motion\.jerk"),
+        (dict(speed=0.0), r"path_profile\.speed = 0\.0: must be a finite number > 0"),
+        (dict(speed=-1.0), r"path_profile\.speed"),
+        (dict(acceleration=float("nan")), r"path_profile\.acceleration"),
+        (dict(jerk=float("inf")), r"path_profile\.jerk"),
     ],
 )
 def test_path_profile_bad_limits(kwargs, match):
@@ -162,10 +162,10 @@ def test_joint_move_bad_limits_name_joint():
     bad = VEL.copy()
     bad[2] = 0.0
     with pytest.raises(
-        LimitError, match=r"limits\.velocity\[d3\] = 0\.0: must be a finite number > 0"
+        LimitError, match=r"joint_move\.velocity\[d3\] = 0\.0: must be a finite number > 0"
     ):
         joint_move(np.zeros(4), np.ones(4), bad, ACC, JRK)
-    with pytest.raises(LimitError, match=r"limits\.jerk must have 4 values"):
+    with pytest.raises(LimitError, match=r"joint_move\.jerk must have 4 values"):
         joint_move(np.zeros(4), np.ones(4), VEL, ACC, JRK[:3])
     with pytest.raises(InputError, match="joint move needs two finite configurations"):
         joint_move(np.zeros(4), [0, 0, np.nan, 0], VEL, ACC, JRK)

@@ -47,7 +47,8 @@ def check_limit(
     Parameters
     ----------
     name : str
-        Name of the limit for the message, e.g. ``"motion.speed"``.
+        Name of the limit for the message: the argument it came in, e.g.
+        ``"path_profile.speed"``.
     value : float or array_like
     size : int, optional
         Number of values required (one per degree of freedom).
@@ -318,9 +319,9 @@ def path_profile(length: float, speed: float, acceleration: float, jerk: float) 
     InputError
         If ``length`` is negative or not finite.
     """
-    vmax = check_limit("motion.speed", speed)
-    amax = check_limit("motion.acceleration", acceleration)
-    jmax = check_limit("motion.jerk", jerk)
+    vmax = check_limit("path_profile.speed", speed)
+    amax = check_limit("path_profile.acceleration", acceleration)
+    jmax = check_limit("path_profile.jerk", jerk)
     s = float(length)
     if not np.isfinite(s) or s < 0.0:
         raise InputError(f"path length = {length!r}: must be a finite number >= 0")
@@ -359,7 +360,7 @@ def joint_move(
     Raises
     ------
     LimitError
-        If a limit is not finite and > 0 (the message names ``limits.<field>[joint]``, with
+        If a limit is not finite and > 0 (the message names ``joint_move.<argument>[joint]``, with
         the joint names of :mod:`pipescan.kinematics.manipulator` when there are four).
     InputError
         If ``start`` or ``target`` is not finite or their shapes differ.
@@ -372,7 +373,7 @@ def joint_move(
         )
     dof = a.shape[0]
     labels = JOINT_NAMES if dof == len(JOINT_NAMES) else None
-    vel = check_limit("limits.velocity", velocity, dof, labels)
-    acc = check_limit("limits.acceleration", acceleration, dof, labels)
-    jrk = check_limit("limits.jerk", jerk, dof, labels)
+    vel = check_limit("joint_move.velocity", velocity, dof, labels)
+    acc = check_limit("joint_move.acceleration", acceleration, dof, labels)
+    jrk = check_limit("joint_move.jerk", jerk, dof, labels)
     return _from_ruckig(a, b, vel, acc, jrk, "joint move")
