@@ -129,10 +129,11 @@ CATALOGUE = [
     ("zero standoff", _toml(scan_keys="standoff = 0.0"), r"scan\.standoff = 0\.0: must be > 0"),
     ("transducer offset out of the arm plane wider than the pipe",
      _toml(extra="[design]\nzk = 0.5"), r"unreachable.*design\.zk"),
-    ("tiny sample time: too many samples", _toml(extra="[motion]\nsample_time = 1e-9"),
-     r"motion\.sample_time = 1e-09 s: .* samples \(more than 5000000\)"),
-    ("tiny path jerk: too many samples", _toml(extra="[motion]\njerk = 1e-12"),
-     r"motion\.sample_time = .*more than 5000000.*motion\.jerk"),
+    # far more samples than any disk holds (petabytes of CSV): refused before any is taken
+    ("tiny sample time: too many samples", _toml(extra="[motion]\nsample_time = 1e-12"),
+     r"motion\.sample_time = 1e-12: .* samples, more than the .* samples whose files fit"),
+    ("tiny path jerk: too many samples", _toml(extra="[motion]\njerk = 1e-30"),
+     r"motion\.sample_time = .*samples, more than the .*motion\.jerk"),
 ]  # fmt: skip
 
 

@@ -107,3 +107,34 @@ def test_decimating_sink_keeps_a_stride_and_the_extremes():
         np.testing.assert_array_equal(getattr(kept, name).max(axis=0), col.max(axis=0))
         np.testing.assert_array_equal(getattr(kept, name).min(axis=0), col.min(axis=0))
     assert np.nanmax(kept.tilt) == np.nanmax(tr.tilt)
+
+
+def test_a_sample_budget_refuses_a_plan_before_sampling():
+    from pipescan.errors import ParameterError
+    from pipescan.planning.sampling import SampleBudget
+
+    SampleBudget(100, "that fit").check(1.0, 0.01)  # exactly 100: fits
+    with pytest.raises(ParameterError, match=r"^MotionSpec\.sample_time = 0\.01: the plan lasts "
+                       r"1\.5 s, which would take 150 samples, more than the 100 samples that "
+                       r"fit; raise MotionSpec\.sample_time"):  # fmt: skip
+        SampleBudget(100, "that fit").check(1.5, 0.01)
+    cfg = _config()
+    path = build_scan(cfg.weld, cfg.scan)
+    with pytest.raises(ParameterError, match="more than the 10 samples in the test"):
+        TrajectoryStream(cfg.manipulator, path.segments, cfg.motion,
+                         budget=SampleBudget(10, "in the test"))  # fmt: skip
+
+
+def test_planning_errors_name_the_file_keys():
+    from pipescan.errors import ConfigError, ParameterError, UnreachableError
+    from pipescan.io.config import as_config_error
+
+    err = as_config_error(ParameterError("MotionSpec", "sample_time", 5.0, "too long"))
+    assert isinstance(err, ConfigError) and str(err) == "motion.sample_time = 5.0: too long"
+    assert err.key == "motion.sample_time"
+    err = as_config_error(ParameterError("MotionSpec", "standoff", -1.0, "must be > 0"))
+    assert str(err) == "scan.standoff = -1.0: must be > 0"
+    err = as_config_error(ParameterError("JointLimits", "jerk", 0.0, "must be > 0", index=1))
+    assert str(err) == "limits.jerk[1] = 0.0: must be > 0"
+    err = as_config_error(UnreachableError("x unreachable; a smaller Design.zk (MotionSpec.home)"))
+    assert str(err) == "x unreachable; a smaller design.zk (motion.home)"

@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import os
+import shutil
 import sys
 from collections import Counter
 from collections.abc import Callable
@@ -23,7 +24,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from pipescan.planning.plan_config import PlanConfig
-    from pipescan.planning.planner import StreamedPlan
+    from pipescan.planning.planner import SampleBudget, StreamedPlan
 
 __all__ = ["register"]
 
@@ -155,7 +156,7 @@ def _check_replaceable(out: Path) -> None:
 
 
 def _plan(args: argparse.Namespace) -> int:
-    from pipescan.errors import InputError, ParameterError
+    from pipescan.errors import InputError, ParameterError, SingularityError, UnreachableError
     from pipescan.io import export
     from pipescan.io.config import as_config_error, load_config
 
@@ -172,7 +173,7 @@ def _plan(args: argparse.Namespace) -> int:
     try:
         with export.staged_directory(out) as stage:
             streamed = _write_plan(args, config, stage, out, gif, update, written, where)
-    except ParameterError as exc:
+    except (ParameterError, UnreachableError, SingularityError) as exc:
         raise as_config_error(exc) from None
     except OSError as exc:
         if gif is not None and gif in written and gif.parent.resolve() != out.resolve():
@@ -184,6 +185,20 @@ def _plan(args: argparse.Namespace) -> int:
         close()
     print(_summary(streamed, written))
     return 0 if streamed.report.ok else 1
+
+
+#: Fewest bytes a sample takes in the files (a CSV row of 30 numbers, an HDF5 row of 30).
+_CSV_ROW_BYTES, _H5_ROW_BYTES = 300, 233
+
+
+def _disk_budget(stage: Path, *, binary: bool) -> SampleBudget:
+    """The samples whose files fit in the free space of the output's file system."""
+    from pipescan.planning.planner import SampleBudget
+
+    free = shutil.disk_usage(stage).free
+    row = _CSV_ROW_BYTES + (_H5_ROW_BYTES if binary else 0)
+    return SampleBudget(int(free // row), f"whose files fit in the {free / 1e9:.3g} GB free "
+                        f"there (at least {row} bytes a sample)")  # fmt: skip
 
 
 def _write_plan(
@@ -218,7 +233,8 @@ def _write_plan(
                                                       config.motion.sample_time)))  # fmt: skip
         if keep is not None:
             sinks.append(keep)
-        streamed = planner.stream_plan(config, sinks, progress=progress)
+        budget = _disk_budget(stage, binary=args.binary)
+        streamed = planner.stream_plan(config, sinks, progress=progress, budget=budget)
     written.append(out / "trajectory.csv")
     if args.binary:
         written.append(out / "trajectory.h5")

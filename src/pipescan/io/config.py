@@ -16,6 +16,7 @@ meandering scan on the run pipe (``pipescan/data/default.toml``).
 from __future__ import annotations
 
 import math
+import re
 import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import fields
@@ -439,15 +440,30 @@ _OWNER_TABLES: dict[str, str] = {
 _PARAMETER_KEYS: dict[tuple[str, str], str] = {("MotionSpec", "standoff"): "scan.standoff"}
 
 
-def as_config_error(exc: ParameterError) -> ConfigError:
-    """A domain object's :class:`ParameterError` as the one-line ConfigError naming its key.
+def _key_of(owner: str, parameter: str) -> str:
+    key = _PARAMETER_KEYS.get((owner, parameter))
+    return key if key is not None else f"{_OWNER_TABLES.get(owner, owner)}.{parameter}"
 
-    ``MotionSpec.sample_time = 5.0: ...`` becomes ``motion.sample_time = 5.0: ...``. An owner
-    that no table holds keeps its own name.
+
+def _keys_in(text: str) -> str:
+    """``text`` with every ``Owner.parameter`` name replaced by its file key."""
+    return re.sub(
+        r"\b([A-Z][A-Za-z]*)\.([a-z_][a-z0-9_]*)",
+        lambda m: _key_of(m[1], m[2]) if m[1] in _OWNER_TABLES else m[0],
+        text,
+    )
+
+
+def as_config_error(exc: PipescanError) -> ConfigError:
+    """An error found while planning, as the one-line ConfigError naming the file keys.
+
+    A :class:`ParameterError` ``MotionSpec.sample_time = 5.0: ...`` becomes
+    ``motion.sample_time = 5.0: ...``; in any other error's message (an unreachable pose with
+    its hint) every ``Owner.parameter`` name becomes its key. An owner that no table holds
+    keeps its own name.
     """
-    key = _PARAMETER_KEYS.get((exc.owner, exc.parameter))
-    if key is None:
-        table = _OWNER_TABLES.get(exc.owner, exc.owner)
-        key = f"{table}.{exc.parameter}"
+    if not isinstance(exc, ParameterError):
+        return _config_error("", _keys_in(str(exc)))
+    key = _key_of(exc.owner, exc.parameter)
     where = key if exc.index is None else f"{key}[{exc.index}]"
-    return _config_error(key, f"{where} = {short_repr(exc.value)}: {exc.rule}")
+    return _config_error(key, f"{where} = {short_repr(exc.value)}: {_keys_in(exc.rule)}")

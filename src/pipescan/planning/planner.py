@@ -12,6 +12,7 @@ writes the files.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -21,11 +22,12 @@ from pipescan.kinematics.manipulator import Manipulator
 from pipescan.planning.checks import PlanChecks, Report, SpacingSummary
 from pipescan.planning.plan_config import PlanConfig
 from pipescan.planning.samples import BlockSink, MotionKind, SampleBlock, SegmentTiming
-from pipescan.planning.sampling import TrajectoryStream
+from pipescan.planning.sampling import SampleBudget, TrajectoryStream
 from pipescan.planning.scan import ScanPath, build_scan
 from pipescan.planning.trajectory import Trajectory, collect_trajectory
 
-__all__ = ["Plan", "StreamedPlan", "plan_scan", "stream_plan", "spacing_summary"]
+__all__ = ["Plan", "StreamedPlan", "SampleBudget", "memory_budget", "plan_scan", "stream_plan",
+           "spacing_summary"]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -115,17 +117,32 @@ def _explained(exc: UnreachableError | SingularityError, zk: float) -> PipescanE
     )
 
 
+#: Bytes of a sample in an in-memory Trajectory (31 float64 or int64 numbers).
+SAMPLE_BYTES = 31 * 8
+
+
+def memory_budget() -> SampleBudget:
+    """The samples an in-memory plan may take: those that fit twice in the physical memory."""
+    try:
+        memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, ValueError, OSError):  # pragma: no cover - not a POSIX system
+        memory = 8 * 2**30
+    return SampleBudget(int(memory // (2 * SAMPLE_BYTES)), "that fit in memory")
+
+
 def _run(
     config: PlanConfig,
     sinks: Sequence[BlockSink],
     progress: Callable[[int, int], None] | None,
+    budget: SampleBudget | None,
 ) -> StreamedPlan:
     path = build_scan(config.weld, config.scan)
     manipulator = config.manipulator
     checks = PlanChecks(manipulator, config.checks, config.motion.sample_time, config.weld)
     motions: list[MotionKind] = []
     try:
-        stream = TrajectoryStream(manipulator, path.segments, config.motion, progress=progress)
+        stream = TrajectoryStream(manipulator, path.segments, config.motion, progress=progress,
+                                  budget=budget)  # fmt: skip
         for block in stream:
             motions.extend(tm.motion for tm in stream.timings[len(motions) :])
             checks.update(block, motions)
@@ -148,6 +165,7 @@ def stream_plan(
     sinks: Sequence[BlockSink] = (),
     *,
     progress: Callable[[int, int], None] | None = None,
+    budget: SampleBudget | None = None,
 ) -> StreamedPlan:
     """Plan a scan and hand its samples to ``sinks`` block by block, holding no whole-plan array.
 
@@ -159,6 +177,8 @@ def stream_plan(
         Each gets every block, in time order (file writers, a picture's sample keeper).
     progress : callable (done, total), optional
         Called as the trajectory's segments are sampled.
+    budget : SampleBudget, optional
+        The most samples the plan may take (what its files must fit in); unbounded without.
 
     Returns
     -------
@@ -174,7 +194,7 @@ def stream_plan(
     UnreachableError, SingularityError
         A path the manipulator cannot follow at all (no regular inverse).
     """
-    return _run(config, sinks, progress)
+    return _run(config, sinks, progress, budget)
 
 
 class _Collector:
@@ -188,13 +208,14 @@ class _Collector:
 def plan_scan(config: PlanConfig, *, progress: Callable[[int, int], None] | None = None) -> Plan:
     """Plan a scan: path, trajectory and checks, the whole trajectory in memory.
 
-    Parameters and errors as :func:`stream_plan`.
+    Parameters and errors as :func:`stream_plan`; the budget is the physical memory
+    (:func:`memory_budget`).
 
     Returns
     -------
     Plan
     """
     keep = _Collector()
-    streamed = _run(config, (keep,), progress)
+    streamed = _run(config, (keep,), progress, memory_budget())
     trajectory = collect_trajectory(keep.blocks, streamed.timings, config.motion.sample_time)
     return streamed.with_trajectory(trajectory)

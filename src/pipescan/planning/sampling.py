@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from pipescan.errors import ParameterError
 from pipescan.geometry.arclength import ArcLengthMethod, parameter_at_arc_length
 from pipescan.kinematics.manipulator import Manipulator
 from pipescan.planning.motion_spec import MotionSpec
@@ -34,13 +35,46 @@ from pipescan.planning.timeline import (
     retract_pieces,
 )
 
-__all__ = ["BLOCK_ROWS", "TrajectoryStream"]
+__all__ = ["BLOCK_ROWS", "SampleBudget", "TrajectoryStream"]
 
 FloatArray = NDArray[np.float64]
 _TWO_PI = 2.0 * np.pi
 
 #: Samples per block (the last block of a plan may be shorter).
 BLOCK_ROWS = 32768
+
+
+@dataclass(frozen=True)
+class SampleBudget:
+    """The most samples a plan may take, and why (a resource it must fit in).
+
+    Attributes
+    ----------
+    samples : int
+    reason : str
+        What bounds it, completing "more than the N samples ..." (``"that fit in memory"``).
+    """
+
+    samples: int
+    reason: str
+
+    def check(self, duration: float, sample_time: float) -> None:
+        """Refuse a plan of ``duration`` [s] whose samples would not fit.
+
+        Raises
+        ------
+        ParameterError
+            ``MotionSpec.sample_time``, naming the duration, the count and the budget.
+        """
+        expected = duration / sample_time
+        if expected <= self.samples:
+            return
+        raise ParameterError(
+            "MotionSpec", "sample_time", sample_time,
+            f"the plan lasts {duration:.6g} s, which would take {expected:.3g} samples, more "
+            f"than the {self.samples:.3g} samples {self.reason}; raise MotionSpec.sample_time "
+            "or the path limits MotionSpec.speed, MotionSpec.acceleration, MotionSpec.jerk",
+        )  # fmt: skip
 
 
 @dataclass
@@ -177,6 +211,8 @@ class TrajectoryStream:
         Largest block.
     progress : callable (done, total), optional
         Called after each segment is sampled.
+    budget : SampleBudget, optional
+        The most samples the plan may take (checked on the timeline, before any sample).
 
     Raises
     ------
@@ -186,7 +222,7 @@ class TrajectoryStream:
         A path or stand-off pose the manipulator cannot reach regularly.
     ParameterError
         ``MotionSpec.sample_time`` so long that a segment gets no sample (once the retract is
-        timed, before it is sampled).
+        timed, before it is sampled), or so short that the plan would break the budget.
     """
 
     def __init__(
@@ -197,9 +233,12 @@ class TrajectoryStream:
         *,
         rows: int = BLOCK_ROWS,
         progress: Callable[[int, int], None] | None = None,
+        budget: SampleBudget | None = None,
     ) -> None:
         self.manipulator = manipulator
         self.timeline = plan_timeline(manipulator, segments, motion)
+        if budget is not None:  # the retract, timed later, is a short joint move
+            budget.check(float(self.timeline.starts[-1]), motion.sample_time)
         self.sample_time = motion.sample_time
         self.rows = max(1, int(rows))
         self.progress = progress
