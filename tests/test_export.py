@@ -177,3 +177,29 @@ def test_staged_directory_replaces_the_old_one_whole(tmp_path):
         with staged_directory(fresh):
             raise RuntimeError("boom")
     assert not (tmp_path / "new").exists()  # the parents it made are gone again
+
+
+def test_background_sink_writes_in_order_and_raises_the_writers_error(plan):
+    from pipescan.io.background import BackgroundSink
+
+    class Keep:
+        def __init__(self, fail_at=None):
+            self.starts, self.fail_at = [], fail_at
+
+        def write(self, block):
+            if block.start == self.fail_at:
+                raise OSError(28, "No space left on device")
+            self.starts.append(block.start)
+
+    blocks = list(plan.trajectory.blocks(50))
+    keep = Keep()
+    with BackgroundSink(keep, depth=1) as sink:
+        for b in blocks:
+            sink.write(b)
+    assert keep.starts == [b.start for b in blocks]
+    failing = Keep(fail_at=blocks[2].start)
+    with pytest.raises(OSError, match="No space left"):
+        with BackgroundSink(failing) as sink:
+            for b in blocks:
+                sink.write(b)
+    assert failing.starts == [b.start for b in blocks[:2]]  # nothing written after the error

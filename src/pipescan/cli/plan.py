@@ -223,14 +223,18 @@ def _write_plan(
 
     pictures = not args.no_plots
     keep = DecimatingSink() if (pictures or gif is not None) else None
+    from pipescan.io.background import BackgroundSink
+
     with contextlib.ExitStack() as files:
         csv_file = files.enter_context(open(stage / "trajectory.csv", "wb"))
-        sinks: list[BlockSink] = [export.CsvWriter(csv_file)]
+        writers: list[BlockSink] = [export.CsvWriter(csv_file)]
         if args.binary:
             from pipescan.io.trajectory_h5 import H5Writer
 
-            sinks.append(files.enter_context(H5Writer(stage / "trajectory.h5",
-                                                      config.motion.sample_time)))  # fmt: skip
+            writers.append(files.enter_context(H5Writer(stage / "trajectory.h5",
+                                                        config.motion.sample_time)))  # fmt: skip
+        # the files are written on background threads while the next blocks are computed
+        sinks: list[BlockSink] = [files.enter_context(BackgroundSink(w)) for w in writers]
         if keep is not None:
             sinks.append(keep)
         budget = _disk_budget(stage, binary=args.binary)

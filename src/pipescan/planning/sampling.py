@@ -41,7 +41,7 @@ FloatArray = NDArray[np.float64]
 _TWO_PI = 2.0 * np.pi
 
 #: Samples per block (the last block of a plan may be shorter).
-BLOCK_ROWS = 32768
+BLOCK_ROWS = 16384
 
 
 @dataclass(frozen=True)
