@@ -20,7 +20,7 @@ import sys
 from collections import Counter
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     from pipescan.planning.plan_config import PlanConfig
@@ -81,20 +81,20 @@ def _progress_bar() -> tuple[Callable[[int, int], None], Callable[[], None]]:
     """
     from tqdm import tqdm
 
-    state: dict[str, Any] = {}
+    bars: list[tqdm[None]] = []  # made at the first update, when the total is known
 
     def update(done: int, total: int) -> None:
-        bar = state.get("bar")
-        if bar is None:
-            bar = state["bar"] = tqdm(
+        if not bars:
+            bars.append(tqdm(
                 total=total, desc="planning", unit="segment", delay=1.5, file=sys.stderr,
                 leave=False, disable=None,
-            )  # fmt: skip
-        bar.update(done - bar.n)
+            ))  # fmt: skip
+        bars[0].total = total  # the retract's moves are counted once they are timed
+        bars[0].update(done - bars[0].n)
 
     def close() -> None:
-        if "bar" in state:
-            state["bar"].close()
+        for bar in bars:
+            bar.close()
 
     return update, close
 
