@@ -75,7 +75,8 @@ class Trajectory:
     sample_time : float
         ``T_S`` [s].
     motions : tuple of MotionKind
-        How each segment moves: along a curve, or a joint-space move.
+        How each segment moves: along a curve, or a joint-space move (when not given: a
+        joint-space move where the segment has no length).
     """
 
     t: FloatArray
@@ -99,6 +100,10 @@ class Trajectory:
     motions: tuple[MotionKind, ...] = ()
 
     def __post_init__(self) -> None:
+        if len(self.motions) != len(self.kinds):
+            motions = tuple(MotionKind.JOINT_SPACE if np.isnan(n) else MotionKind.CARTESIAN
+                            for n in np.asarray(self.segment_length, dtype=float))  # fmt: skip
+            object.__setattr__(self, "motions", motions)
         for name in (*SAMPLE_FIELDS, "segment_start", "segment_duration", "segment_length"):
             arr = getattr(self, name)
             if arr.flags.writeable:
