@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from pipescan.errors import InputError
 from pipescan.kinematics.manipulator import Manipulator
 from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.orientation import orientation_from_normal, tilt_angle
@@ -100,7 +101,11 @@ class Trajectory:
     motions: tuple[MotionKind, ...] = ()
 
     def __post_init__(self) -> None:
-        if len(self.motions) != len(self.kinds):
+        if self.motions and len(self.motions) != len(self.kinds):
+            raise InputError(
+                f"Trajectory.motions: {len(self.motions)} given for {len(self.kinds)} segments"
+            )
+        if not self.motions:
             motions = tuple(MotionKind.JOINT_SPACE if np.isnan(n) else MotionKind.CARTESIAN
                             for n in np.asarray(self.segment_length, dtype=float))  # fmt: skip
             object.__setattr__(self, "motions", motions)
