@@ -22,10 +22,11 @@ import dataclasses
 import enum
 import math
 import numbers
+import re
 from collections.abc import Mapping
 from dataclasses import MISSING, dataclass
 
-from pipescan.errors import ConfigError, ParameterError
+from pipescan.errors import ConfigError, ParameterError, PipescanError
 from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
 from pipescan.geometry.welds import WELD_TYPES
 from pipescan.kinematics import Design, JointLimits
@@ -43,6 +44,7 @@ __all__ = [
     "weld_type_names",
     "key_of",
     "as_config_error",
+    "keys_in",
 ]
 
 #: The tables of a config file, in order.
@@ -270,21 +272,43 @@ def key_of(owner: str, parameter: str) -> str:
     return f"{owner}.{parameter}"
 
 
-def as_config_error(exc: ParameterError) -> ConfigError:
-    """The :class:`ConfigError` naming the file key of a domain object's parameter error.
+def _owner_known(owner: str) -> bool:
+    return any(o == owner for o, _ in _BY_OWNER) or any(
+        cls.__name__ == owner for cls in WELD_TYPES.values()
+    )
+
+
+def keys_in(text: str) -> str:
+    """``text`` with every ``Owner.parameter`` name of a known owner replaced by its file key.
+
+    >>> keys_in("a smaller Design.zk or MotionSpec.standoff; Spline.knots stays")
+    'a smaller design.zk or scan.standoff; Spline.knots stays'
+    """
+    return re.sub(
+        r"\b([A-Z][A-Za-z0-9]*)\.([a-z_][a-z0-9_]*)",
+        lambda m: key_of(m[1], m[2]) if _owner_known(m[1]) else m[0],
+        text,
+    )
+
+
+def as_config_error(exc: PipescanError) -> ConfigError:
+    """The one-line :class:`ConfigError` naming the file keys of an error found from a config.
 
     Call it around anything that builds or plans from a config's domain objects (some relations
     are found only while planning: a sweep past the side of the run pipe, a sample time longer
-    than a segment)::
+    than a segment, an unreachable pose)::
 
         try:
             plan = plan_scan(config)
-        except ParameterError as exc:
+        except (ParameterError, UnreachableError, SingularityError) as exc:
             raise as_config_error(exc) from None
 
     Parameters
     ----------
-    exc : ParameterError
+    exc : PipescanError
+        A :class:`ParameterError` names its key; any other error keeps its message, with every
+        ``Owner.parameter`` name in it (a hint such as ``a smaller Design.zk``) turned into its
+        key.
 
     Returns
     -------
@@ -297,4 +321,8 @@ def as_config_error(exc: ParameterError) -> ConfigError:
     >>> str(as_config_error(ParameterError("JointLimits", "jerk", -3, "must be > 0", index=1)))
     'limits.jerk[1] = -3: must be > 0'
     """
-    return ConfigError(key_of(exc.owner, exc.parameter), exc.rule, value=exc.value, index=exc.index)
+    if not isinstance(exc, ParameterError):
+        return ConfigError("", keys_in(str(exc)))
+    return ConfigError(
+        key_of(exc.owner, exc.parameter), keys_in(exc.rule), value=exc.value, index=exc.index
+    )
