@@ -139,7 +139,7 @@ def check_trajectory(
     path_length : float
         Length of the scan path without approach and retract [m].
     spacing : SpacingSummary, optional
-        The sweep spacing; its ``e_abs_m`` is held to ``checks.max_spacing_error``.
+        The sweep spacing; its ``e_abs_m`` is held to ``ChecksSpec.max_spacing_error``.
     inputs : mapping, optional
         The inputs as used (``design, limits, weld, scan, motion, checks``), copied into the
         report.
