@@ -3,9 +3,9 @@
 The trajectory is subsampled to a length and frame rate a person watches (by default 20 s at
 15 frames per second, or the plan's real duration when it is shorter); the title shows the
 elapsed plan time. The arm is drawn from :func:`pipescan.io.urdf.link_points`, the same chain as
-the URDF and the 3D scene. matplotlib (an Agg canvas, outside pyplot) and its Pillow writer
-are imported only here, inside the function; the GIF is written to a temporary file and
-renamed into place.
+the URDF and the 3D scene, with the scene's drawing functions. matplotlib (an Agg canvas,
+outside pyplot) and Pillow are imported only inside the function; the GIF is written to a
+temporary file and renamed into place.
 """
 
 from __future__ import annotations
@@ -19,29 +19,37 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pipescan.errors import InputError
-from pipescan.io.export import _atomic_temp
+from pipescan.io.export import atomic_writer
 from pipescan.io.urdf import link_points
-from pipescan.plotting.plan import (
-    KIND_COLOURS,
-    _set_equal_3d,
+from pipescan.plotting.canvas import new_figure
+from pipescan.plotting.kinds import KIND_COLOURS
+from pipescan.plotting.scene3d import (
     clamp_ring,
     draw_centreline,
     draw_path,
     draw_pipes,
-    new_figure,
-    sample_kinds,
+    label_3d,
+    pipe_meshes,
     scan_region,
+    set_equal_3d,
+    thin_path,
     view_azimuth,
 )
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from mpl_toolkits.mplot3d.axes3d import Axes3D
+    from PIL import Image
 
     from pipescan.planning.planner import Plan
 
 __all__ = ["frame_samples", "write_animation"]
 
 _MAX_FRAMES = 1200
+#: The path and the trail are drawn through points this fraction of the view's size apart.
+_PATH_STEP = 1.0 / 2000
+_SWATCHES = (*KIND_COLOURS.values(), "#303030", "#ff9f1c", "#e41a1c", "#d62728", "#000000")
 
 
 def _check_positive(name: str, value: float) -> float:
@@ -51,42 +59,37 @@ def _check_positive(name: str, value: float) -> float:
     return v
 
 
-def _palette_writer() -> type:
-    """matplotlib's PillowWriter, with every frame mapped onto the first frame's palette.
+class _PaletteFrames:
+    """GIF frames, each mapped onto one palette (the first frame's, plus swatches of the
+    drawing colours) without dithering: consecutive frames differ only where the arm moves,
+    so Pillow stores small changed regions and the GIF stays small."""
 
-    Without dithering and with one palette, consecutive frames differ only where the arm
-    moves, so Pillow stores small changed regions and the GIF stays small. ``add_rgba`` takes
-    a frame rendered by the caller (here: blitted), ``grab_frame`` renders the figure as usual.
-    """
-    from matplotlib.animation import PillowWriter
-    from PIL import Image
+    def __init__(self) -> None:
+        self.frames: list[Image.Image] = []
+        self._palette: Image.Image | None = None
 
-    swatches = [*KIND_COLOURS.values(), "#303030", "#ff9f1c", "#e41a1c", "#d62728", "#000000"]
+    def add_rgba(self, rgba: NDArray[np.uint8]) -> None:
+        """Add a frame from an RGBA pixel array (h, w, 4)."""
+        from PIL import Image
 
-    class PaletteWriter(PillowWriter):
-        _palette: Image.Image | None = None
-        _frames: list[Image.Image]  # PillowWriter's frame list, filled between setup and finish
+        frame = Image.fromarray(np.ascontiguousarray(rgba[..., :3]), "RGB")
+        if self._palette is None:
+            size = 24
+            height = max(frame.height, size * len(_SWATCHES))
+            src = Image.new("RGB", (frame.width + size, height), "white")
+            src.paste(frame, (0, 0))
+            for k, colour in enumerate(_SWATCHES):
+                src.paste(colour, (frame.width, k * size, frame.width + size, (k + 1) * size))
+            self._palette = src.quantize(colors=256, method=Image.Quantize.MEDIANCUT)
+        self.frames.append(frame.quantize(palette=self._palette, dither=Image.Dither.NONE))
 
-        def _quantize(self, frame: Image.Image) -> Image.Image:
-            if self._palette is None:
-                # the first frame, plus swatches of the colours that must stay exact
-                size = 24
-                height = max(frame.height, size * len(swatches))
-                src = Image.new("RGB", (frame.width + size, height), "white")
-                src.paste(frame, (0, 0))
-                for k, colour in enumerate(swatches):
-                    src.paste(colour, (frame.width, k * size, frame.width + size, (k + 1) * size))
-                self._palette = src.quantize(colors=256, method=Image.Quantize.MEDIANCUT)
-            return frame.quantize(palette=self._palette, dither=Image.Dither.NONE)
-
-        def add_rgba(self, rgba: NDArray[np.uint8]) -> None:
-            self._frames.append(self._quantize(Image.fromarray(rgba[..., :3].copy(), "RGB")))
-
-        def grab_frame(self, **savefig_kwargs: object) -> None:
-            super().grab_frame(**savefig_kwargs)
-            self._frames[-1] = self._quantize(self._frames[-1].convert("RGB"))
-
-    return PaletteWriter
+    def write(self, path: Path, fps: float) -> None:
+        """Write the frames as a looping GIF to ``path`` atomically."""
+        with atomic_writer(path, "wb") as fh:
+            self.frames[0].save(
+                fh, format="GIF", save_all=True, append_images=self.frames[1:],
+                duration=int(1000 / fps), loop=0,
+            )  # fmt: skip
 
 
 def frame_samples(t: NDArray[np.float64], *, fps: float, seconds: float) -> NDArray[np.intp]:
@@ -129,6 +132,32 @@ def frame_samples(t: NDArray[np.float64], *, fps: float, seconds: float) -> NDAr
     return np.where(nearer_prev, prev, idx)
 
 
+def _still_scene(fig: Figure, plan: Plan, arms: NDArray[np.float64]) -> tuple[Axes3D, float]:
+    """The axes with what does not move: pipes, weld, the whole path, the clamp ring, clipped
+    to the box the arm (frames, 5, 3) and the path sweep out. Returns the axes and the path's
+    drawing step [m]."""
+    traj = plan.trajectory
+    x = np.asarray(traj.x)
+    ax = fig.add_subplot(1, 1, 1, projection="3d", computed_zorder=False)
+    fig.subplots_adjust(left=0.0, right=1.0, bottom=0.0, top=0.93)
+    # the box the arm and the path sweep out, widened to a watchable shape; pipes clipped to it
+    box = np.concatenate([arms.reshape(-1, 3), x.min(axis=0)[None, :3], x.max(axis=0)[None, :3]])
+    lo, hi = box.min(axis=0), box.max(axis=0)
+    half = np.maximum(0.5 * (hi - lo), 0.42 * float(np.max(hi - lo)))
+    step = 2 * float(half.max()) * _PATH_STEP
+    meshes = pipe_meshes(plan.weld)
+    draw_pipes(ax, plan.weld, alpha=0.14, counts=(72, 16), clip=True, meshes=meshes)
+    draw_centreline(ax, plan.weld, clip=True)
+    draw_path(ax, traj, lw=0.8, alpha=0.4, clip=True, step=step)
+    ax.plot(*clamp_ring(plan.manipulator.design).T, color="#303030", lw=0.8, ls="--",
+            axlim_clip=True)  # fmt: skip
+    mid = 0.5 * (lo + hi)
+    set_equal_3d(ax, np.stack([mid - half, mid + half]), pad=0.05, zoom=0.88)
+    ax.view_init(elev=18, azim=view_azimuth(*scan_region(traj)))
+    label_3d(ax, ticks=4, labelpad=4, pad=3)
+    return ax, step
+
+
 def write_animation(
     plan: Plan,
     path: str | os.PathLike[str],
@@ -166,74 +195,53 @@ def write_animation(
     target = Path(path)
     if not target.parent.is_dir():
         raise InputError(f"animation: directory {str(target.parent)!r} does not exist")
-    from matplotlib.ticker import MaxNLocator
-
-    writer = _palette_writer()(fps=fps)
-
+    fps = _check_positive("fps", fps)
     traj = plan.trajectory
-    design = plan.manipulator.design
     t = np.asarray(traj.t)
-    x = np.asarray(traj.x)
+    x = np.asarray(traj.x)[:, :3]
     frames = frame_samples(t, fps=fps, seconds=seconds)
-    arms = link_points(design, np.asarray(traj.q)[frames])[:, 1:, :]  # from joint 2 on
-    kinds = sample_kinds(traj)
+    arms = link_points(plan.manipulator.design, np.asarray(traj.q)[frames])[:, 1:, :]
     duration = float(t[-1] - t[0])
-    speedup = duration / max((len(frames) - 1) / float(fps), 1e-12)
+    speedup = duration / max((len(frames) - 1) / fps, 1e-12)
 
     fig = new_figure(figsize=(8, 6), dpi=dpi)
-    ax = fig.add_subplot(1, 1, 1, projection="3d", computed_zorder=False)
-    fig.subplots_adjust(left=0.0, right=1.0, bottom=0.0, top=0.93)
-    draw_pipes(ax, plan.weld, alpha=0.14, counts=(72, 16), clip=True)
-    draw_centreline(ax, plan.weld, clip=True)
-    draw_path(ax, traj, lw=0.8, alpha=0.4, clip=True)
-    ax.plot(*clamp_ring(design).T, color="#303030", lw=0.8, ls="--", axlim_clip=True)
-    # the box the arm and the path sweep out, widened to a watchable shape; pipes clipped to it
-    box = np.concatenate([arms.reshape(-1, 3), x[:, :3]])
-    lo, hi = box.min(axis=0), box.max(axis=0)
-    half = np.maximum(0.5 * (hi - lo), 0.42 * float(np.max(hi - lo)))
-    mid = 0.5 * (lo + hi)
-    _set_equal_3d(ax, np.stack([mid - half, mid + half]), pad=0.05, zoom=0.88)
-    ax.view_init(elev=18, azim=view_azimuth(*scan_region(traj)))
-    ax.set_xlabel("X [m]")
-    ax.set_ylabel("Y [m]")
-    ax.set_zlabel("Z [m]")
-    ax.tick_params(labelsize=7, pad=3)
-    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-        axis.set_major_locator(MaxNLocator(4))
+    ax, step = _still_scene(fig, plan, arms)
+    kept = thin_path(x, step)  # the trail through the thinned path, up to the current sample
     (trail,) = ax.plot([], [], [], color="k", lw=1.2)
     (arm,) = ax.plot([], [], [], color="#303030", lw=4.0, solid_capstyle="round")
     (joints,) = ax.plot([], [], [], "o", color="#ff9f1c", mec="k", mew=0.6, ms=6)
     (tip,) = ax.plot([], [], [], "v", color="#e41a1c", mec="k", mew=0.6, ms=7)
     title = ax.set_title("", fontsize=11)
     speed_note = "real time" if speedup <= 1.0 + 1e-9 else f"{speedup:.1f}x real time"
+    segment = np.asarray(traj.segment)
 
     def update(k: int) -> None:
         i = int(frames[k])
         pts = arms[k]
-        trail.set_data_3d(x[: i + 1, 0], x[: i + 1, 1], x[: i + 1, 2])
+        way = np.concatenate([x[kept[: np.searchsorted(kept, i)]], x[i : i + 1]])
+        trail.set_data_3d(way[:, 0], way[:, 1], way[:, 2])
         arm.set_data_3d(pts[:, 0], pts[:, 1], pts[:, 2])
         joints.set_data_3d(pts[:2, 0], pts[:2, 1], pts[:2, 2])
         tip.set_data_3d(pts[-1:, 0], pts[-1:, 1], pts[-1:, 2])
-        kind = kinds[i]
+        kind = traj.kinds[int(segment[i])]
         title.set_text(
             f"t = {t[i] - t[0]:5.1f} s of {duration:.1f} s   ({kind.value}, {speed_note})"
         )
 
     moving = (trail, arm, joints, tip, title)
-    with _atomic_temp(target, suffix=".tmp.gif") as (fd, tmp):
-        os.close(fd)
-        # The camera does not move: draw the still scene once, then per frame restore it and
-        # draw only the moving artists on top (blitting).
+    # The camera does not move: draw the still scene once, then per frame restore it and draw
+    # only the moving artists on top (blitting).
+    for artist in moving:
+        artist.set_animated(True)
+    canvas = cast("FigureCanvasAgg", fig.canvas)  # new_figure attaches an Agg canvas
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    gif = _PaletteFrames()
+    for k in range(len(frames)):
+        update(k)
+        canvas.restore_region(background)
         for artist in moving:
-            artist.set_animated(True)
-        canvas = cast("FigureCanvasAgg", fig.canvas)  # new_figure attaches an Agg canvas
-        canvas.draw()
-        background = canvas.copy_from_bbox(fig.bbox)
-        with writer.saving(fig, tmp, dpi):
-            for k in range(len(frames)):
-                update(k)
-                canvas.restore_region(background)
-                for artist in moving:
-                    ax.draw_artist(artist)
-                writer.add_rgba(np.asarray(canvas.buffer_rgba()))
+            ax.draw_artist(artist)
+        gif.add_rgba(np.asarray(canvas.buffer_rgba()))
+    gif.write(target, fps)
     return target

@@ -47,7 +47,7 @@ def write_paper_figure(comparison: PaperComparison, path: str | os.PathLike[str]
     ----------
     Paper section 3.1.
     """
-    from pipescan.plotting.plan import new_figure
+    from pipescan.plotting.canvas import new_figure
 
     case = comparison.case
     fig = new_figure(figsize=(9.0, 8.0), layout="constrained")

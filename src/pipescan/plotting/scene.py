@@ -1,0 +1,251 @@
+"""The 3D scene picture: pipes, weld, path by segment kind, singular varieties, arm poses."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+
+from pipescan.io.urdf import link_points
+from pipescan.plotting.canvas import new_figure
+from pipescan.plotting.kinds import SCAN_KINDS, scan_mask
+from pipescan.plotting.scene3d import (
+    PIPE_COLOURS,
+    clamp_ring,
+    draw_centreline,
+    draw_manipulator,
+    draw_path,
+    draw_pipes,
+    label_3d,
+    pipe_meshes,
+    scan_region,
+    set_equal_3d,
+    view_azimuth,
+)
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+    from mpl_toolkits.mplot3d.axes3d import Axes3D
+
+    from pipescan.geometry.welds import Mesh
+    from pipescan.planning.planner import Plan
+
+__all__ = ["SCENE_POSES", "pose_indices", "scene_figure"]
+
+#: How many poses of the manipulator the 3D scene draws.
+SCENE_POSES = 4
+#: The path is drawn through points about this fraction of the scene's size apart (well under
+#: a pixel: the panels are about 700 pixels wide).
+_PATH_STEP = 1.0 / 4000
+
+
+def pose_indices(
+    plan: Plan, n: int = SCENE_POSES, *, facing: float | None = None
+) -> NDArray[np.intp]:
+    """Sample indices of the poses the 3D scene draws: spread evenly over the scan in time.
+
+    Parameters
+    ----------
+    plan : Plan
+        The plan.
+    n : int
+        Number of poses.
+    facing : float, optional
+        Camera azimuth [deg]. If given, only scan samples whose transducer point lies within
+        75 deg of it (on the side of the pipe facing the camera) are chosen from, when there
+        are at least ``n`` of them.
+
+    Returns
+    -------
+    ndarray of int, shape (n,)
+        Indices into the trajectory's samples, within the scan segments (the whole trajectory
+        if it has none).
+    """
+    traj = plan.trajectory
+    idx = np.flatnonzero(scan_mask(traj))
+    if idx.size == 0:
+        idx = np.arange(len(traj.t))
+    if facing is not None:
+        x = np.asarray(traj.x)[idx]
+        off = np.angle(np.exp(1j * (np.arctan2(x[:, 1], x[:, 0]) - math.radians(facing))))
+        front = idx[np.abs(off) <= math.radians(75.0)]
+        if front.size >= n:
+            idx = front
+    picks = np.linspace(0, idx.size - 1, n).round().astype(int)
+    return idx[picks]
+
+
+def draw_singular_varieties(ax: Axes3D, plan: Plan, z_range: tuple[float, float]) -> None:
+    """Type-1 cylinder (radius ``|zk|``) over ``z_range`` [m] and type-2 circles for the
+    smallest, middle and largest orientation ``phi`` of the scan (paper eqs. 17 and 18)."""
+    from pipescan.kinematics.singularity import type2_circle
+
+    design = plan.manipulator.design
+    traj = plan.trajectory
+    r1 = abs(design.zk)
+    z = np.linspace(z_range[0], z_range[1], 2)
+    a = np.linspace(0.0, 2 * math.pi, 40)
+    if r1 > 0:
+        aa, zz = np.meshgrid(a, z)
+        ax.plot_wireframe(
+            r1 * np.cos(aa), r1 * np.sin(aa), zz, color="#e377c2", lw=0.7, alpha=0.6,
+            rstride=1, cstride=4,
+        )  # fmt: skip
+    label = f"type-1 singular cylinder (r = {r1 * 1e3:.0f} mm)"
+    ax.plot([], [], [], color="#e377c2", lw=1.2, label=label)
+    ax.plot([0, 0], [0, 0], list(z), color="#e377c2", lw=0.8, ls=":")
+    phi = np.asarray(traj.x)[scan_mask(traj), 3]
+    if phi.size == 0:
+        phi = np.asarray(traj.x)[:, 3]
+    lo, hi = float(np.min(phi)), float(np.max(phi))
+    phis = [lo] if hi - lo < 1e-3 else [lo, 0.5 * (lo + hi), hi]
+    for i, p in enumerate(phis):
+        c = np.asarray(type2_circle(design, p, n=160))
+        name = "type-2 singular circles (scan \u03c6 range)" if i == 0 else None
+        ax.plot(c[:, 0], c[:, 1], c[:, 2], color="#8c564b", lw=1.1, ls="--", label=name)
+
+
+def _frame_scene(
+    ax: Axes3D, plan: Plan, meshes: Sequence[Mesh], extra: NDArray[np.float64]
+) -> None:
+    """Equal-aspect limits around the pipes, the path, the clamp ring and ``extra`` points
+    (k, 3), and the camera looking at the scan."""
+    mesh_pts = np.concatenate(
+        [np.stack([m[1].ravel(), m[2].ravel(), m[3].ravel()], -1) for m in meshes]
+    )
+    x = np.asarray(plan.trajectory.x)[:, :3]
+    corners = np.stack([x.min(axis=0), x.max(axis=0)])
+    ring = clamp_ring(plan.manipulator.design)
+    set_equal_3d(ax, np.concatenate([mesh_pts, corners, ring, np.asarray(extra).reshape(-1, 3)]))
+    ax.view_init(elev=18, azim=view_azimuth(*scan_region(plan.trajectory)))
+
+
+def _refine(grid: NDArray[np.float64], factor: int) -> NDArray[np.float64]:
+    """Bilinear upsampling of a 2-D grid by ``factor`` in both directions."""
+    for axis in (0, 1):
+        n = grid.shape[axis]
+        pos = np.linspace(0.0, n - 1, factor * (n - 1) + 1)
+        i0 = np.minimum(np.floor(pos).astype(int), n - 2)
+        w = pos - i0
+        a, b = np.take(grid, i0, axis=axis), np.take(grid, i0 + 1, axis=axis)
+        w = w[:, None] if axis == 0 else w[None, :]
+        grid = a * (1 - w) + b * w
+    return grid
+
+
+def _closeup_meshes(
+    meshes: Sequence[Mesh], lo: NDArray[np.float64], hi: NDArray[np.float64], facets: int = 24
+) -> list[Mesh]:
+    """The part of each pipe mesh near the box ``lo..hi``, refined to about ``facets`` facets
+    across the box (so that clipping to the axes does not leave holes)."""
+    out: list[Mesh] = []
+    span = float(np.max(hi - lo))
+    for label, x, y, z in meshes:
+        if min(x.shape) < 2:
+            continue
+        p = np.stack([x, y, z], axis=-1)
+        step = max(
+            float(np.max(np.linalg.norm(np.diff(p, axis=0), axis=-1))),
+            float(np.max(np.linalg.norm(np.diff(p, axis=1), axis=-1))),
+        )
+        near = np.all((p >= lo - step) & (p <= hi + step), axis=-1)
+        if not near.any():
+            continue
+        rows, cols = np.flatnonzero(near.any(axis=1)), np.flatnonzero(near.any(axis=0))
+        r0, r1 = max(rows[0] - 1, 0), min(rows[-1] + 2, x.shape[0])
+        c0, c1 = max(cols[0] - 1, 0), min(cols[-1] + 2, x.shape[1])
+        if r1 - r0 < 2 or c1 - c0 < 2:
+            continue
+        factor = int(min(max(math.ceil(step / (span / facets)), 1), 12))
+        gx, gy, gz = (_refine(g[r0:r1, c0:c1], factor) for g in (x, y, z))
+        out.append((label, gx, gy, gz))
+    return out
+
+
+def _overview(ax: Axes3D, plan: Plan, meshes: Sequence[Mesh], poses: int) -> None:
+    """The left panel: the whole scene with the arm at ``poses`` poses."""
+    traj = plan.trajectory
+    design = plan.manipulator.design
+    x = np.asarray(traj.x)
+    q = np.asarray(traj.q)
+    draw_pipes(ax, plan.weld, meshes=meshes)
+    draw_centreline(ax, plan.weld)
+    size = float(np.max(np.ptp(x[:, :3], axis=0)))
+    draw_path(ax, traj, lw=1.0, step=size * _PATH_STEP)
+    ring = clamp_ring(design)
+    label = f"joint-2 ring (a1 = {design.a1:.2f} m)"
+    ax.plot(*ring.T, color="#303030", lw=1.0, ls="--", label=label)
+    idx = pose_indices(plan, poses, facing=view_azimuth(*scan_region(traj)))
+    for i in idx:
+        draw_manipulator(ax, design, q[i], gid=f"manipulator-pose-{int(i)}")
+    ax.plot([], [], [], color="#303030", lw=3.2, label=f"manipulator at {len(idx)} poses")
+    near = (float(x[:, 2].min()) - 0.1, float(x[:, 2].max()) + 0.1)
+    draw_singular_varieties(ax, plan, near)
+    _frame_scene(ax, plan, meshes, link_points(design, q[idx]).reshape(-1, 3))
+    label_3d(ax)
+    ax.set_title("Pipes, weld, path and manipulator poses", fontsize=11)
+    ax.legend(loc="upper center", fontsize=8, framealpha=0.9, ncol=3, bbox_to_anchor=(0.5, -0.02))
+
+
+def _closeup(ax: Axes3D, plan: Plan, meshes: Sequence[Mesh]) -> None:
+    """The right panel: the scan path on the weld, pipes clipped to a box around the scan."""
+    traj = plan.trajectory
+    lo, hi = scan_region(traj)
+    # a box around the scan, no axis squashed to less than 0.55 of the longest
+    half = 0.5 * (hi - lo)
+    half = np.maximum(half, 0.55 * max(float(half.max()), 0.01)) * 1.15
+    box_lo, box_hi = 0.5 * (lo + hi) - half, 0.5 * (lo + hi) + half
+    for i, (_, mx, my, mz) in enumerate(_closeup_meshes(meshes, box_lo, box_hi)):
+        ax.plot_surface(
+            mx, my, mz, color=PIPE_COLOURS[i % len(PIPE_COLOURS)], alpha=0.22, linewidth=0.2,
+            edgecolor=(0.45, 0.5, 0.6, 0.05), rcount=mx.shape[0], ccount=mx.shape[1],
+            shade=False, axlim_clip=True,
+        )  # fmt: skip
+    curve = plan.weld.centreline
+    u0, u1 = curve.interval
+    cl = np.asarray(curve.point(np.linspace(u0, u1, 2000)))
+    inside = np.all((cl >= box_lo) & (cl <= box_hi), axis=1)
+    cl = np.where(inside[:, None], cl, np.nan)
+    ax.plot(cl[:, 0], cl[:, 1], cl[:, 2], color="#d62728", lw=2.2, label="weld centreline")
+    draw_path(ax, traj, lw=1.4, kinds=SCAN_KINDS, step=2 * float(half.max()) * _PATH_STEP)
+    set_equal_3d(ax, np.stack([box_lo, box_hi]), pad=0.0, zoom=0.9)
+    ax.view_init(elev=20, azim=view_azimuth(lo, hi) - 10)
+    label_3d(ax)
+    ax.set_title("Scan path on the weld (close-up), by segment kind", fontsize=11)
+    ax.legend(loc="upper center", fontsize=8, framealpha=0.9, ncol=4, bbox_to_anchor=(0.5, -0.05))
+
+
+def scene_figure(plan: Plan, *, poses: int = SCENE_POSES) -> Figure:
+    """The 3D scene: pipes, weld, path by segment kind, singular varieties, arm at a few poses.
+
+    Left: the whole scene with the manipulator at ``poses`` poses spread over the scan (each
+    arm line has ``gid = "manipulator-pose-<sample index>"``). Right: a close-up of the scan
+    path on the weld, coloured by segment kind.
+
+    Parameters
+    ----------
+    plan : Plan
+        The plan (uses ``manipulator``, ``weld`` and ``trajectory``).
+    poses : int
+        Number of manipulator poses drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        15 x 8 inches.
+    """
+    traj = plan.trajectory
+    fig = new_figure(figsize=(15, 8))
+    fig.suptitle(
+        f"Scan plan: {plan.weld.weld_type} weld, {len(traj.kinds)} segments, "
+        f"{traj.duration:.1f} s",
+        fontsize=13,
+    )
+    meshes = pipe_meshes(plan.weld)
+    _overview(fig.add_subplot(1, 2, 1, projection="3d", computed_zorder=False), plan, meshes, poses)
+    _closeup(fig.add_subplot(1, 2, 2, projection="3d", computed_zorder=False), plan, meshes)
+    fig.subplots_adjust(left=0.0, right=0.98, bottom=0.15, top=0.92, wspace=0.02)
+    return fig
