@@ -132,8 +132,8 @@ def test_short_series_are_returned_whole():
     [
         (np.zeros((2, 2)), np.zeros(4), 3, r"t: expected a non-empty 1-D array"),
         (np.array([]), np.array([]), 3, r"t: expected a non-empty 1-D array"),
-        (np.arange(4.0), np.zeros(5), 3, r"y: expected shape \(\.\.\., 4\) to match t"),
-        (np.arange(4.0), np.float64(1.0), 3, r"y: expected shape"),
+        (np.arange(4.0), np.zeros(5), 3, r"y: expected 4 samples on axis -1, got shape \(5,\)"),
+        (np.arange(4.0), np.float64(1.0), 3, r"y: expected 4 samples on axis -1, got shape \(\)"),
         (np.array([0.0, 2.0, 1.0]), np.zeros(3), 3, r"t: sample times must be finite and non"),
         (np.array([0.0, np.nan]), np.zeros(2), 3, r"t: sample times must be finite"),
         (np.arange(4.0), np.zeros(4), 0, r"columns: 0 must be an integer >= 1"),
@@ -146,3 +146,24 @@ def test_bad_input(t, y, columns, match):
         column_extrema(t, y, columns)
     with pytest.raises(InputError, match=match):
         decimate_series(t, y, columns)
+
+
+def test_time_on_the_first_axis_equals_time_on_the_last():
+    rng = np.random.default_rng(9)
+    t = np.arange(20_000) * 5e-4
+    q = rng.standard_normal((t.size, 4))  # a trajectory's (n, 4) layout
+    q[100:300, 1] = np.nan
+    idx0 = column_extrema(t, q, 150, axis=0)
+    idx1 = column_extrema(t, q.T, 150)
+    assert idx0.shape == (2 * 150 + 2, 4)
+    np.testing.assert_array_equal(idx0, idx1.T)
+    for j in range(4):
+        np.testing.assert_array_equal(idx0[:, j], _brute_force(t, q[:, j], 150))
+    tt, yy = decimate_series(t, q, 150, axis=0)
+    np.testing.assert_array_equal(yy, np.take_along_axis(q, idx0, axis=0))
+    np.testing.assert_array_equal(tt, t[idx0])
+    tt, yy = decimate_series(t[:10], q[:10], 150, axis=0)  # short: whole
+    np.testing.assert_array_equal(yy, q[:10])
+    assert tt.shape == (10, 4) and np.all(tt == t[:10, None])
+    with pytest.raises(InputError, match=r"y: expected 10 samples on axis 2, got shape \(10, 4\)"):
+        decimate_series(t[:10], q[:10], 3, axis=2)

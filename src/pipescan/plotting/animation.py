@@ -29,10 +29,10 @@ from pipescan.plotting.scene3d import (
     draw_path,
     draw_pipes,
     label_3d,
+    path_samples,
     pipe_meshes,
     scan_region,
     set_equal_3d,
-    thin_path,
     view_azimuth,
 )
 
@@ -132,10 +132,12 @@ def frame_samples(t: NDArray[np.float64], *, fps: float, seconds: float) -> NDAr
     return np.where(nearer_prev, prev, idx)
 
 
-def _still_scene(fig: Figure, plan: Plan, arms: NDArray[np.float64]) -> tuple[Axes3D, float]:
+def _still_scene(
+    fig: Figure, plan: Plan, arms: NDArray[np.float64]
+) -> tuple[Axes3D, NDArray[np.intp]]:
     """The axes with what does not move: pipes, weld, the whole path, the clamp ring, clipped
-    to the box the arm (frames, 5, 3) and the path sweep out. Returns the axes and the path's
-    drawing step [m]."""
+    to the box the arm (frames, 5, 3) and the path sweep out. Returns the axes and the samples
+    the path is drawn through (:func:`path_samples`)."""
     traj = plan.trajectory
     x = np.asarray(traj.x)
     ax = fig.add_subplot(1, 1, 1, projection="3d", computed_zorder=False)
@@ -148,14 +150,15 @@ def _still_scene(fig: Figure, plan: Plan, arms: NDArray[np.float64]) -> tuple[Ax
     meshes = pipe_meshes(plan.weld)
     draw_pipes(ax, plan.weld, alpha=0.14, counts=(72, 16), clip=True, meshes=meshes)
     draw_centreline(ax, plan.weld, clip=True)
-    draw_path(ax, traj, lw=0.8, alpha=0.4, clip=True, step=step)
+    samples = path_samples(traj, step)
+    draw_path(ax, traj, lw=0.8, alpha=0.4, clip=True, samples=samples)
     ax.plot(*clamp_ring(plan.manipulator.design).T, color="#303030", lw=0.8, ls="--",
             axlim_clip=True)  # fmt: skip
     mid = 0.5 * (lo + hi)
     set_equal_3d(ax, np.stack([mid - half, mid + half]), pad=0.05, zoom=0.88)
     ax.view_init(elev=18, azim=view_azimuth(*scan_region(traj)))
     label_3d(ax, ticks=4, labelpad=4, pad=3)
-    return ax, step
+    return ax, samples
 
 
 def write_animation(
@@ -205,8 +208,7 @@ def write_animation(
     speedup = duration / max((len(frames) - 1) / fps, 1e-12)
 
     fig = new_figure(figsize=(8, 6), dpi=dpi)
-    ax, step = _still_scene(fig, plan, arms)
-    kept = thin_path(x, step)  # the trail through the thinned path, up to the current sample
+    ax, kept = _still_scene(fig, plan, arms)  # the trail: through ``kept`` up to the sample
     (trail,) = ax.plot([], [], [], color="k", lw=1.2)
     (arm,) = ax.plot([], [], [], color="#303030", lw=4.0, solid_capstyle="round")
     (joints,) = ax.plot([], [], [], "o", color="#ff9f1c", mec="k", mew=0.6, ms=6)

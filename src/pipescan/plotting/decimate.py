@@ -30,7 +30,12 @@ def _columns_of(
 
 
 def column_extrema(
-    t: ArrayLike, y: ArrayLike, columns: int, *, span: tuple[float, float] | None = None
+    t: ArrayLike,
+    y: ArrayLike,
+    columns: int,
+    *,
+    span: tuple[float, float] | None = None,
+    axis: int = -1,
 ) -> NDArray[np.intp]:
     """Indices of the samples that draw ``y`` against ``t`` on ``columns`` pixel columns.
 
@@ -44,30 +49,33 @@ def column_extrema(
     ----------
     t : array_like, shape (n,) [any unit]
         Sample times, non-decreasing.
-    y : array_like, shape (..., n)
-        One or more series sampled at ``t`` (a batch over the leading axes).
+    y : array_like, shape (..., n) (time on ``axis``)
+        One or more series sampled at ``t`` (a batch over the other axes).
     columns : int
         Number of pixel columns, >= 1.
     span : (float, float), optional
         The time range the columns cover; default ``(t[0], t[-1])``. Samples outside it fall
         into the first or last column.
+    axis : int, optional
+        The time axis of ``y`` (default the last). ``axis=0`` takes a trajectory's
+        ``(n, 4)`` arrays as they are, and is the faster for them.
 
     Returns
     -------
-    ndarray of int, shape (..., 2 k + 2)
-        Increasing indices into the last axis of ``y``, ``k <= columns`` the number of
-        columns that hold samples (the same for every series of the batch): the first sample,
-        then per column the earlier and the later of its minimum and maximum, then the last
-        sample. An index may repeat (a column of one sample).
+    ndarray of int, shape of ``y`` with ``2 k + 2`` in place of ``n``
+        Increasing indices along ``axis`` of ``y``, ``k <= columns`` the number of columns
+        that hold samples (the same for every series of the batch): the first sample, then
+        per column the earlier and the later of its minimum and maximum, then the last sample.
+        An index may repeat (a column of one sample).
 
     Raises
     ------
     InputError
         If ``t`` is not a non-empty 1-D array of non-decreasing finite times, ``y`` does not
-        end in ``n`` samples, or ``columns`` is not an integer >= 1.
+        have ``n`` samples on ``axis``, or ``columns`` is not an integer >= 1.
     """
-    tt, yy = _checked(t, y, columns)
-    return _extrema(tt, yy, int(columns), span)
+    tt, yy, ax = _checked(t, y, columns, axis)
+    return _extrema(tt, yy, int(columns), span, ax)
 
 
 def _extrema(
@@ -75,44 +83,51 @@ def _extrema(
     yy: NDArray[np.float64],
     columns: int,
     span: tuple[float, float] | None,
+    axis: int,
 ) -> NDArray[np.intp]:
     n = tt.size
     col = _columns_of(tt, columns, span if span is not None else (float(tt[0]), float(tt[-1])))
-    starts = np.concatenate([[0], np.flatnonzero(np.diff(col)) + 1])
+    starts = np.concatenate([[0], np.flatnonzero(np.diff(col)) + 1]).astype(np.intp)
     counts = np.diff(np.append(starts, n))
     if starts.size * int(counts.max()) <= 2 * n:
-        i_min, i_max = _padded_extrema(yy, starts, counts)
+        i_min, i_max = _padded_extrema(yy, starts, counts, axis)
     else:  # very uneven columns (gaps in time): a pass per reduction instead of a padded grid
-        i_min, i_max = _reduced_extrema(yy, starts, counts)
-    pairs = np.stack([np.minimum(i_min, i_max), np.maximum(i_min, i_max)], axis=-1)
-    inner = pairs.reshape(*pairs.shape[:-2], -1)
-    first = np.zeros((*inner.shape[:-1], 1), dtype=np.intp)
-    return np.concatenate([first, inner, first + (n - 1)], axis=-1)
+        last = np.moveaxis(yy, axis, -1)
+        i_min, i_max = (np.moveaxis(i, -1, axis) for i in _reduced_extrema(last, starts, counts))
+    pairs = np.stack([np.minimum(i_min, i_max), np.maximum(i_min, i_max)], axis=axis + 1)
+    shape = list(i_min.shape)
+    shape[axis] = 2 * starts.size
+    inner = pairs.reshape(shape)
+    end_shape = list(shape)
+    end_shape[axis] = 1
+    first = np.zeros(end_shape, dtype=np.intp)
+    return np.concatenate([first, inner, first + (n - 1)], axis=axis)
 
 
 def _padded_extrema(
-    yy: NDArray[np.float64], starts: NDArray[np.intp], counts: NDArray[np.intp]
+    yy: NDArray[np.float64], starts: NDArray[np.intp], counts: NDArray[np.intp], axis: int
 ) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
-    """Per column the indices of the minimum and maximum, shape (..., k) each, from a grid
-    (columns, longest column) of the samples; a shorter column repeats its last sample, which
-    changes neither its extremes nor where they first occur."""
+    """Per column the indices of the minimum and maximum (``k`` in place of ``n`` on
+    ``axis``), from a grid (columns, longest column) of the samples; a shorter column repeats
+    its last sample, which changes neither its extremes nor where they first occur."""
     offset = np.minimum(np.arange(int(counts.max())), (counts - 1)[:, None])
-    grid = yy[..., starts[:, None] + offset]  # (..., k, width)
+    grid = np.take(yy, starts[:, None] + offset, axis=axis)  # (k, width) in place of n
     if np.isnan(grid).any():
         nan = np.isnan(grid)
-        low = np.argmin(np.where(nan, np.inf, grid), axis=-1)
-        high = np.argmax(np.where(nan, -np.inf, grid), axis=-1)
+        low = np.argmin(np.where(nan, np.inf, grid), axis=axis + 1)
+        high = np.argmax(np.where(nan, -np.inf, grid), axis=axis + 1)
     else:
-        low, high = np.argmin(grid, axis=-1), np.argmax(grid, axis=-1)
+        low, high = np.argmin(grid, axis=axis + 1), np.argmax(grid, axis=axis + 1)
     # a column of NaN samples gives offset 0 (its first sample) in both
-    return starts + low, starts + high
+    first = starts.reshape((-1,) + (1,) * (yy.ndim - axis - 1))
+    return first + low, first + high
 
 
 def _reduced_extrema(
     yy: NDArray[np.float64], starts: NDArray[np.intp], counts: NDArray[np.intp]
 ) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
     """Per column the indices of the minimum and maximum, shape (..., k) each, by reductions
-    over the columns' runs of samples."""
+    over the columns' runs of samples (time on the last axis)."""
     nan = np.isnan(yy)
     low = np.where(nan, np.inf, yy)
     high = np.where(nan, -np.inf, yy)
@@ -135,23 +150,31 @@ def _first_index_of(
 
 
 def _checked(
-    t: ArrayLike, y: ArrayLike, columns: int
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    t: ArrayLike, y: ArrayLike, columns: int, axis: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
     tt = np.asarray(t, dtype=float)
     yy = np.asarray(y, dtype=float)
     if tt.ndim != 1 or tt.size == 0:
         raise InputError(f"t: expected a non-empty 1-D array of sample times, got shape {tt.shape}")
-    if yy.ndim == 0 or yy.shape[-1] != tt.size:
-        raise InputError(f"y: expected shape (..., {tt.size}) to match t, got shape {yy.shape}")
+    if yy.ndim == 0 or not -yy.ndim <= axis < yy.ndim:
+        raise InputError(f"y: expected {tt.size} samples on axis {axis}, got shape {yy.shape}")
+    ax = axis % yy.ndim
+    if yy.shape[ax] != tt.size:
+        raise InputError(f"y: expected {tt.size} samples on axis {axis}, got shape {yy.shape}")
     if not np.all(np.isfinite(tt)) or np.any(np.diff(tt) < 0):
         raise InputError("t: sample times must be finite and non-decreasing")
     if isinstance(columns, bool) or not isinstance(columns, (int, np.integer)) or columns < 1:
         raise InputError(f"columns: {columns!r} must be an integer >= 1")
-    return tt, yy
+    return tt, yy, ax
 
 
 def decimate_series(
-    t: ArrayLike, y: ArrayLike, columns: int, *, span: tuple[float, float] | None = None
+    t: ArrayLike,
+    y: ArrayLike,
+    columns: int,
+    *,
+    span: tuple[float, float] | None = None,
+    axis: int = -1,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The samples of ``y(t)`` a line plot on ``columns`` pixel columns needs.
 
@@ -163,16 +186,18 @@ def decimate_series(
     ----------
     t : array_like, shape (n,)
         Sample times, non-decreasing.
-    y : array_like, shape (..., n)
+    y : array_like, shape (..., n) (time on ``axis``)
         One or more series sampled at ``t``.
     columns : int
         Number of pixel columns the series spans, >= 1.
     span : (float, float), optional
         The time range of the columns; default ``(t[0], t[-1])``.
+    axis : int, optional
+        The time axis of ``y`` (default the last).
 
     Returns
     -------
-    t_out, y_out : ndarray, shape (..., m)
+    t_out, y_out : ndarray, shape of ``y`` with ``m`` in place of ``n``
         Times and values of the kept samples, ``m <= 2 columns + 2`` (or ``m = n``).
 
     Raises
@@ -180,8 +205,10 @@ def decimate_series(
     InputError
         As :func:`column_extrema`.
     """
-    tt, yy = _checked(t, y, columns)
+    tt, yy, ax = _checked(t, y, columns, axis)
     if tt.size <= 2 * int(columns) + 2:
-        return np.broadcast_to(tt, yy.shape).copy(), yy.copy()
-    idx = _extrema(tt, yy, int(columns), span)
-    return tt[idx], np.take_along_axis(yy, idx, axis=-1)
+        shape = [1] * yy.ndim
+        shape[ax] = tt.size
+        return np.broadcast_to(tt.reshape(shape), yy.shape).copy(), yy.copy()
+    idx = _extrema(tt, yy, int(columns), span, ax)
+    return tt[idx], np.take_along_axis(yy, idx, axis=ax)

@@ -8,9 +8,17 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from pipescan.planning.segments import SegmentKind
-from pipescan.plotting.canvas import new_figure
+from pipescan.plotting.canvas import axes_columns, new_figure
+from pipescan.plotting.decimate import decimate_series
 from pipescan.plotting.kinds import KIND_COLOURS
-from pipescan.plotting.series import Layout, limit_lines, move_spans, plot_series, shade_moves
+from pipescan.plotting.series import (
+    LIMIT_COLOUR,
+    Layout,
+    draw_decimated,
+    limit_lines,
+    move_spans,
+    shade_moves,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -45,7 +53,7 @@ def _legend(fig: Figure) -> None:
 
     handles = [
         Line2D([], [], color=_LINE, lw=1.0, label="joint trajectory"),
-        Line2D([], [], color="#d62728", ls="--", lw=1.0, label="joint limit"),
+        Line2D([], [], color=LIMIT_COLOUR, ls="--", lw=1.0, label="joint limit"),
         Rectangle(
             (0, 0), 1, 1, color=KIND_COLOURS[SegmentKind.APPROACH], alpha=0.25, label="approach"
         ),
@@ -71,22 +79,29 @@ def joints_figure(plan: Plan) -> Figure:
     traj = plan.trajectory
     lim = plan.manipulator.limits
     t = np.asarray(traj.t)
-    series = (np.asarray(traj.q), np.asarray(traj.dq), np.asarray(traj.ddq))
     fig = new_figure(figsize=(15, 10))
     axes = fig.subplots(4, 3, sharex=True)
     fig.subplots_adjust(**vars(JOINTS_LAYOUT))
     fig.suptitle("Joint positions, speeds and accelerations against time", fontsize=13)
+    # every plot is as wide: each quantity's four joints are decimated in one batch, then
+    # scaled (a positive scale keeps the extremes where they are)
+    scales = np.array([180.0 / math.pi, 180.0 / math.pi, 1.0, 180.0 / math.pi])
+    columns = axes_columns(axes[0, 0])
+    series = []
+    for values in (traj.q, traj.dq, traj.ddq):
+        tt, yy = decimate_series(t, values, columns, axis=0)
+        series.append((tt.T, (yy * scales).T))
     spans = move_spans(traj)
     for j in range(4):
         revolute = j != 2
-        scale = 180.0 / math.pi if revolute else 1.0
         base = "deg" if revolute else "m"
         units = (base, f"{base}/s", f"{base}/s\u00b2")
         for c, bounds in enumerate(_bounds(lim, j)):
             ax: Axes = axes[j, c]
             shade_moves(ax, spans)
-            _, drawn = plot_series(ax, t, series[c][:, j] * scale, color=_LINE, lw=1.0)
-            limit_lines(ax, drawn, [b * scale for b in bounds], units[c])
+            tt, drawn = series[c][0][j], series[c][1][j]
+            draw_decimated(ax, tt, drawn, color=_LINE, lw=1.0)
+            limit_lines(ax, drawn, [b * scales[j] for b in bounds], units[c])
             ax.set_ylabel(f"{_JOINT_LABELS[j]} {_TITLES[c]} [{units[c]}]", fontsize=9)
             ax.grid(alpha=0.3)
             ax.tick_params(labelsize=8)

@@ -8,7 +8,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pipescan.plotting.canvas import new_figure
-from pipescan.plotting.series import Layout, move_spans, plot_series, shade_moves
+from pipescan.plotting.series import (
+    LIMIT_COLOUR,
+    Layout,
+    hline,
+    move_spans,
+    plot_series,
+    shade_moves,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -21,13 +28,11 @@ __all__ = ["MARGINS_LAYOUT", "margins_figure"]
 #: Margins of the four rows in the 15 x 10 inch figure: the legends stand right of the plots.
 MARGINS_LAYOUT = Layout(left=0.047, right=0.758, bottom=0.059, top=0.91, hspace=0.125)
 
-_LIMIT = "#d62728"
-
 
 def _threshold(ax: Axes, key: str, value: float, unit: str) -> None:
     """The dashed threshold line of the config key ``checks.<key>``, in the legend."""
     label = f"threshold checks.{key} = {value:g} {unit}"
-    ax.axhline(value, color=_LIMIT, ls="--", lw=1.0, label=label)
+    hline(ax, value, color=LIMIT_COLOUR, lw=1.0, label=label)
 
 
 def _finish(ax: Axes, ylabel: str) -> None:
@@ -51,7 +56,7 @@ def _margin_row(
     _threshold(ax, *threshold, unit)
     i = int(np.nanargmin(vals))
     mark = f"minimum {vals[i]:.4g} {unit} at t = {t[i]:.1f} s"
-    ax.plot(t[i], vals[i], "o", color=_LIMIT, ms=4, label=mark)
+    ax.plot(t[i], vals[i], "o", color=LIMIT_COLOUR, ms=4, label=mark)
 
 
 def margins_figure(plan: Plan) -> Figure:

@@ -14,14 +14,16 @@ from pipescan.plotting.canvas import new_figure
 from pipescan.plotting.kinds import SCAN_KINDS, scan_mask
 from pipescan.plotting.scene3d import (
     PIPE_COLOURS,
+    PathExtent,
     clamp_ring,
     draw_centreline,
     draw_manipulator,
     draw_path,
     draw_pipes,
     label_3d,
+    path_extent,
+    path_samples,
     pipe_meshes,
-    scan_region,
     set_equal_3d,
     view_azimuth,
 )
@@ -37,8 +39,8 @@ __all__ = ["SCENE_POSES", "pose_indices", "scene_figure"]
 
 #: How many poses of the manipulator the 3D scene draws.
 SCENE_POSES = 4
-#: The path is drawn through points about this fraction of the scene's size apart (well under
-#: a pixel: the panels are about 700 pixels wide).
+#: The path is drawn through points about this fraction of the scan's size apart (well under
+#: a pixel: the close-up is about 700 pixels wide).
 _PATH_STEP = 1.0 / 4000
 
 
@@ -69,8 +71,9 @@ def pose_indices(
     if idx.size == 0:
         idx = np.arange(len(traj.t))
     if facing is not None:
-        x = np.asarray(traj.x)[idx]
-        off = np.angle(np.exp(1j * (np.arctan2(x[:, 1], x[:, 0]) - math.radians(facing))))
+        x = np.asarray(traj.x)
+        azimuth = np.arctan2(x[idx, 1], x[idx, 0]) - math.radians(facing)
+        off = (azimuth + math.pi) % (2 * math.pi) - math.pi  # wrapped to [-pi, pi)
         front = idx[np.abs(off) <= math.radians(75.0)]
         if front.size >= n:
             idx = front
@@ -78,13 +81,15 @@ def pose_indices(
     return idx[picks]
 
 
-def draw_singular_varieties(ax: Axes3D, plan: Plan, z_range: tuple[float, float]) -> None:
+def draw_singular_varieties(
+    ax: Axes3D, plan: Plan, z_range: tuple[float, float], phi_range: tuple[float, float]
+) -> None:
     """Type-1 cylinder (radius ``|zk|``) over ``z_range`` [m] and type-2 circles for the
-    smallest, middle and largest orientation ``phi`` of the scan (paper eqs. 17 and 18)."""
+    smallest, middle and largest orientation ``phi`` of ``phi_range`` [rad] (the scan's;
+    paper eqs. 17 and 18)."""
     from pipescan.kinematics.singularity import type2_circle
 
     design = plan.manipulator.design
-    traj = plan.trajectory
     r1 = abs(design.zk)
     z = np.linspace(z_range[0], z_range[1], 2)
     a = np.linspace(0.0, 2 * math.pi, 40)
@@ -97,10 +102,7 @@ def draw_singular_varieties(ax: Axes3D, plan: Plan, z_range: tuple[float, float]
     label = f"type-1 singular cylinder (r = {r1 * 1e3:.0f} mm)"
     ax.plot([], [], [], color="#e377c2", lw=1.2, label=label)
     ax.plot([0, 0], [0, 0], list(z), color="#e377c2", lw=0.8, ls=":")
-    phi = np.asarray(traj.x)[scan_mask(traj), 3]
-    if phi.size == 0:
-        phi = np.asarray(traj.x)[:, 3]
-    lo, hi = float(np.min(phi)), float(np.max(phi))
+    lo, hi = phi_range
     phis = [lo] if hi - lo < 1e-3 else [lo, 0.5 * (lo + hi), hi]
     for i, p in enumerate(phis):
         c = np.asarray(type2_circle(design, p, n=160))
@@ -109,18 +111,21 @@ def draw_singular_varieties(ax: Axes3D, plan: Plan, z_range: tuple[float, float]
 
 
 def _frame_scene(
-    ax: Axes3D, plan: Plan, meshes: Sequence[Mesh], extra: NDArray[np.float64]
+    ax: Axes3D,
+    plan: Plan,
+    meshes: Sequence[Mesh],
+    extent: PathExtent,
+    extra: NDArray[np.float64],
 ) -> None:
     """Equal-aspect limits around the pipes, the path, the clamp ring and ``extra`` points
     (k, 3), and the camera looking at the scan."""
     mesh_pts = np.concatenate(
         [np.stack([m[1].ravel(), m[2].ravel(), m[3].ravel()], -1) for m in meshes]
     )
-    x = np.asarray(plan.trajectory.x)[:, :3]
-    corners = np.stack([x.min(axis=0), x.max(axis=0)])
+    corners = np.stack([extent.lo, extent.hi])
     ring = clamp_ring(plan.manipulator.design)
     set_equal_3d(ax, np.concatenate([mesh_pts, corners, ring, np.asarray(extra).reshape(-1, 3)]))
-    ax.view_init(elev=18, azim=view_azimuth(*scan_region(plan.trajectory)))
+    ax.view_init(elev=18, azim=view_azimuth(extent.scan_lo, extent.scan_hi))
 
 
 def _refine(grid: NDArray[np.float64], factor: int) -> NDArray[np.float64]:
@@ -165,35 +170,46 @@ def _closeup_meshes(
     return out
 
 
-def _overview(ax: Axes3D, plan: Plan, meshes: Sequence[Mesh], poses: int) -> None:
+def _overview(
+    ax: Axes3D,
+    plan: Plan,
+    meshes: Sequence[Mesh],
+    extent: PathExtent,
+    samples: NDArray[np.intp],
+    poses: int,
+) -> None:
     """The left panel: the whole scene with the arm at ``poses`` poses."""
     traj = plan.trajectory
     design = plan.manipulator.design
-    x = np.asarray(traj.x)
     q = np.asarray(traj.q)
     draw_pipes(ax, plan.weld, meshes=meshes)
     draw_centreline(ax, plan.weld)
-    size = float(np.max(np.ptp(x[:, :3], axis=0)))
-    draw_path(ax, traj, lw=1.0, step=size * _PATH_STEP)
+    draw_path(ax, traj, lw=1.0, samples=samples)
     ring = clamp_ring(design)
     label = f"joint-2 ring (a1 = {design.a1:.2f} m)"
     ax.plot(*ring.T, color="#303030", lw=1.0, ls="--", label=label)
-    idx = pose_indices(plan, poses, facing=view_azimuth(*scan_region(traj)))
+    idx = pose_indices(plan, poses, facing=view_azimuth(extent.scan_lo, extent.scan_hi))
     for i in idx:
         draw_manipulator(ax, design, q[i], gid=f"manipulator-pose-{int(i)}")
     ax.plot([], [], [], color="#303030", lw=3.2, label=f"manipulator at {len(idx)} poses")
-    near = (float(x[:, 2].min()) - 0.1, float(x[:, 2].max()) + 0.1)
-    draw_singular_varieties(ax, plan, near)
-    _frame_scene(ax, plan, meshes, link_points(design, q[idx]).reshape(-1, 3))
+    near = (float(extent.lo[2]) - 0.1, float(extent.hi[2]) + 0.1)
+    draw_singular_varieties(ax, plan, near, extent.phi_range)
+    _frame_scene(ax, plan, meshes, extent, link_points(design, q[idx]).reshape(-1, 3))
     label_3d(ax)
     ax.set_title("Pipes, weld, path and manipulator poses", fontsize=11)
     ax.legend(loc="upper center", fontsize=8, framealpha=0.9, ncol=3, bbox_to_anchor=(0.5, -0.02))
 
 
-def _closeup(ax: Axes3D, plan: Plan, meshes: Sequence[Mesh]) -> None:
+def _closeup(
+    ax: Axes3D,
+    plan: Plan,
+    meshes: Sequence[Mesh],
+    extent: PathExtent,
+    samples: NDArray[np.intp],
+) -> None:
     """The right panel: the scan path on the weld, pipes clipped to a box around the scan."""
     traj = plan.trajectory
-    lo, hi = scan_region(traj)
+    lo, hi = extent.scan_lo, extent.scan_hi
     # a box around the scan, no axis squashed to less than 0.55 of the longest
     half = 0.5 * (hi - lo)
     half = np.maximum(half, 0.55 * max(float(half.max()), 0.01)) * 1.15
@@ -210,7 +226,7 @@ def _closeup(ax: Axes3D, plan: Plan, meshes: Sequence[Mesh]) -> None:
     inside = np.all((cl >= box_lo) & (cl <= box_hi), axis=1)
     cl = np.where(inside[:, None], cl, np.nan)
     ax.plot(cl[:, 0], cl[:, 1], cl[:, 2], color="#d62728", lw=2.2, label="weld centreline")
-    draw_path(ax, traj, lw=1.4, kinds=SCAN_KINDS, step=2 * float(half.max()) * _PATH_STEP)
+    draw_path(ax, traj, lw=1.4, kinds=SCAN_KINDS, samples=samples)
     set_equal_3d(ax, np.stack([box_lo, box_hi]), pad=0.0, zoom=0.9)
     ax.view_init(elev=20, azim=view_azimuth(lo, hi) - 10)
     label_3d(ax)
@@ -245,7 +261,12 @@ def scene_figure(plan: Plan, *, poses: int = SCENE_POSES) -> Figure:
         fontsize=13,
     )
     meshes = pipe_meshes(plan.weld)
-    _overview(fig.add_subplot(1, 2, 1, projection="3d", computed_zorder=False), plan, meshes, poses)
-    _closeup(fig.add_subplot(1, 2, 2, projection="3d", computed_zorder=False), plan, meshes)
+    extent = path_extent(traj)
+    # both panels draw the path through the same samples, well under a pixel of the close-up
+    samples = path_samples(traj, float(np.max(extent.scan_hi - extent.scan_lo)) * _PATH_STEP)
+    left = fig.add_subplot(1, 2, 1, projection="3d", computed_zorder=False)
+    _overview(left, plan, meshes, extent, samples, poses)
+    right = fig.add_subplot(1, 2, 2, projection="3d", computed_zorder=False)
+    _closeup(right, plan, meshes, extent, samples)
     fig.subplots_adjust(left=0.0, right=0.98, bottom=0.15, top=0.92, wspace=0.02)
     return fig

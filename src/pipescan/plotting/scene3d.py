@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -16,7 +17,7 @@ from numpy.typing import NDArray
 
 from pipescan.io.urdf import link_points
 from pipescan.planning.segments import SegmentKind
-from pipescan.plotting.kinds import KIND_COLOURS, scan_mask, segment_runs
+from pipescan.plotting.kinds import KIND_COLOURS, SCAN_KINDS, segment_runs
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.artist import Artist
@@ -29,12 +30,15 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = [
     "PIPE_COLOURS",
+    "PathExtent",
     "clamp_ring",
     "draw_centreline",
     "draw_manipulator",
     "draw_path",
     "draw_pipes",
     "label_3d",
+    "path_extent",
+    "path_samples",
     "pipe_meshes",
     "scan_region",
     "set_equal_3d",
@@ -113,23 +117,37 @@ def draw_centreline(ax: Axes3D, weld: Weld, *, n: int = 400, clip: bool = False)
     return line
 
 
-def thin_path(x: NDArray[np.float64], step: float) -> NDArray[np.intp]:
+def thin_path(
+    x: NDArray[np.float64], step: float, *, keep: NDArray[np.intp] | None = None
+) -> NDArray[np.intp]:
     """Indices of the points of a polyline ``x`` (n, 3) [m] kept to draw it at ``step`` [m].
 
     A point is kept where the distance travelled along the line passes a multiple of
-    ``step``; the first and the last point are always kept. A line sampled much finer than
-    ``step`` (a millisecond trajectory) keeps about one point per ``step`` of length, and a
-    straight or gently curved stretch is drawn the same to well under ``step``.
+    ``step``; the first and the last point, and the indices ``keep``, are always kept. A line
+    sampled much finer than ``step`` (a millisecond trajectory) keeps about one point per
+    ``step`` of length, and a straight or gently curved stretch is drawn the same to well
+    under ``step``. Returns increasing indices.
     """
     n = x.shape[0]
     if n <= 2 or not step > 0:
         return np.arange(n, dtype=np.intp)
-    travelled = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=-1))])
+    d = np.diff(x, axis=0)
+    travelled = np.concatenate([[0.0], np.cumsum(np.sqrt(np.einsum("ij,ij->i", d, d)))])
     bucket = np.floor(travelled / step)
-    keep = np.empty(n, dtype=bool)
-    keep[0] = keep[-1] = True
-    keep[1:-1] = bucket[1:-1] != bucket[:-2]
-    return np.flatnonzero(keep)
+    mask = np.empty(n, dtype=bool)
+    mask[0] = mask[-1] = True
+    mask[1:-1] = bucket[1:-1] != bucket[:-2]
+    if keep is not None:
+        mask[keep] = True
+    return np.flatnonzero(mask)
+
+
+def path_samples(traj: Trajectory, step: float) -> NDArray[np.intp]:
+    """Indices of the samples that draw the transducer path at ``step`` [m] (see
+    :func:`thin_path`), the first and last sample of every segment among them."""
+    starts, ends = segment_runs(traj)
+    x = np.asarray(traj.x)[:, :3]
+    return thin_path(x, step, keep=np.concatenate([starts, ends - 1]))
 
 
 def draw_path(
@@ -140,31 +158,32 @@ def draw_path(
     kinds: Sequence[SegmentKind] | None = None,
     alpha: float = 1.0,
     clip: bool = False,
-    step: float = 0.0,
+    samples: NDArray[np.intp] | None = None,
 ) -> list[Line3D]:
     """The transducer path coloured by segment kind: one line per kind, one legend entry each.
 
     Each segment is joined to the next one's first sample, and segments of one kind are
-    separated by a break (NaN) in their line. ``step`` [m] > 0 thins each segment with
-    :func:`thin_path` (its ends kept); ``kinds`` restricts the kinds drawn. Returns the lines,
-    in the order the kinds first occur.
+    separated by a break (NaN) in their line. ``samples`` (from :func:`path_samples`) draws
+    the path through those samples only (default: every sample); ``kinds`` restricts the
+    kinds drawn. Returns the lines, in the order the kinds first occur.
     """
     x = np.asarray(traj.x)[:, :3]
     seg = np.asarray(traj.segment)
     starts, ends = segment_runs(traj)
-    pieces: dict[SegmentKind, list[NDArray[np.float64]]] = {}
-    gap = np.full((1, 3), np.nan)
-    for a, b in zip(starts, ends, strict=True):
+    kept = np.arange(len(seg), dtype=np.intp) if samples is None else samples
+    lo = np.searchsorted(kept, starts)
+    hi = np.searchsorted(kept, np.minimum(ends, len(seg) - 1), side="right")
+    pieces: dict[SegmentKind, list[NDArray[np.intp]]] = {}
+    gap = np.array([-1], dtype=np.intp)  # a break in the line
+    for a, i0, i1 in zip(starts, lo, hi, strict=True):
         kind = traj.kinds[int(seg[a])]
-        if kinds is not None and kind not in kinds:
-            continue
-        part = x[a : min(b + 1, len(seg))]  # join each segment to the next one's first sample
-        if step > 0:
-            part = part[thin_path(part, step)]
-        pieces.setdefault(kind, []).extend([part, gap])
+        if kinds is None or kind in kinds:
+            # each segment's kept points, up to the next segment's first sample
+            pieces.setdefault(kind, []).extend([kept[i0:i1], gap])
+    padded = np.concatenate([x, np.full((1, 3), np.nan)])  # index -1: the break
     lines = []
     for kind, parts in pieces.items():
-        pts = np.concatenate(parts[:-1])
+        pts = padded[np.concatenate(parts[:-1])]
         (line,) = ax.plot(
             pts[:, 0],
             pts[:, 1],
@@ -246,12 +265,51 @@ def label_3d(ax: Axes3D, *, ticks: int = 6, labelpad: float = 6, pad: float = 4)
         axis.set_major_locator(MaxNLocator(ticks))
 
 
+@dataclass(frozen=True)
+class PathExtent:
+    """The box around a trajectory's transducer points and around its scan part.
+
+    Attributes
+    ----------
+    lo, hi : ndarray, shape (3,) [m]
+        Corners of the box around every sample.
+    scan_lo, scan_hi : ndarray, shape (3,) [m]
+        Corners of the box around the scan segments' samples (every sample if none).
+    phi_range : (float, float) [rad]
+        Smallest and largest orientation ``phi`` of the scan samples (of every sample if none).
+    """
+
+    lo: NDArray[np.float64]
+    hi: NDArray[np.float64]
+    scan_lo: NDArray[np.float64]
+    scan_hi: NDArray[np.float64]
+    phi_range: tuple[float, float]
+
+
+def path_extent(traj: Trajectory) -> PathExtent:
+    """The :class:`PathExtent` of ``traj``, from one pass over its samples per bound."""
+    x = np.asarray(traj.x)
+    starts, _ = segment_runs(traj)
+    seg_lo = np.minimum.reduceat(x, starts, axis=0)  # (m, 4), per segment
+    seg_hi = np.maximum.reduceat(x, starts, axis=0)
+    segment = np.asarray(traj.segment)
+    scan = np.array([traj.kinds[int(segment[a])] in SCAN_KINDS for a in starts], dtype=bool)
+    if not scan.any():
+        scan[:] = True
+    lo, hi = seg_lo[scan].min(axis=0), seg_hi[scan].max(axis=0)
+    return PathExtent(
+        seg_lo[:, :3].min(axis=0),
+        seg_hi[:, :3].max(axis=0),
+        lo[:3],
+        hi[:3],
+        (float(lo[3]), float(hi[3])),
+    )
+
+
 def scan_region(traj: Trajectory) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Lower and upper corners (3,) of the box around the scan segments' points [m]."""
-    x = np.asarray(traj.x)
-    mask = scan_mask(traj)
-    region = x[mask, :3] if mask.any() else x[:, :3]
-    return region.min(axis=0), region.max(axis=0)
+    extent = path_extent(traj)
+    return extent.scan_lo, extent.scan_hi
 
 
 def view_azimuth(lo: NDArray[np.float64], hi: NDArray[np.float64]) -> float:

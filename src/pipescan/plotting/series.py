@@ -21,9 +21,19 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from pipescan.planning.trajectory import Trajectory
 
-__all__ = ["Layout", "limit_lines", "move_spans", "plot_series", "shade_moves"]
+__all__ = [
+    "LIMIT_COLOUR",
+    "Layout",
+    "draw_decimated",
+    "hline",
+    "limit_lines",
+    "move_spans",
+    "plot_series",
+    "shade_moves",
+]
 
-_LIMIT_COLOUR = "#d62728"
+#: Colour of limit and threshold lines.
+LIMIT_COLOUR = "#d62728"
 
 
 @dataclass(frozen=True)
@@ -53,32 +63,74 @@ def plot_series(
     values drawn (which have the series' extremes).
     """
     tt, yy = decimate_series(t, y, axes_columns(ax))
-    (line,) = ax.plot(tt, yy, color=color, lw=lw, label=label)
-    return line, yy
+    return draw_decimated(ax, tt, yy, color=color, lw=lw, label=label), yy
+
+
+def draw_decimated(
+    ax: Axes,
+    t: NDArray[np.float64],
+    y: NDArray[np.float64],
+    *,
+    color: str,
+    lw: float,
+    label: str | None = None,
+) -> Line2D:
+    """Draw a series already decimated (:func:`decimate_series`); returns the line."""
+    (line,) = ax.plot(t, y, color=color, lw=lw, label=label)
+    return line
+
+
+def hline(
+    ax: Axes, y: float, *, color: str, lw: float, ls: str = "--", label: str | None = None
+) -> Line2D:
+    """A horizontal line across ``ax`` at ``y`` (data), like ``axhline``, that widens the
+    y range to include ``y`` without autoscaling the axes on the spot."""
+    from matplotlib.lines import Line2D
+
+    line = Line2D(
+        [0.0, 1.0], [y, y], transform=ax.get_yaxis_transform(), color=color, lw=lw, ls=ls,
+        label=label,
+    )  # fmt: skip
+    ax.add_line(line)
+    return line
 
 
 def move_spans(traj: Trajectory) -> list[tuple[float, float, SegmentKind]]:
-    """Start and end time [s] of each approach and retract move, with its kind."""
+    """Start and end time [s] of each run of approach or retract segments, with its kind.
+
+    Consecutive segments of one kind (the joint-space move, the touch-down) form one run.
+    """
     t = np.asarray(traj.t)
     seg = np.asarray(traj.segment)
     starts, ends = segment_runs(traj)
     spans: list[tuple[float, float, SegmentKind]] = []
     for a, b in zip(starts, ends, strict=True):
         kind = traj.kinds[int(seg[a])]
-        if kind in (SegmentKind.APPROACH, SegmentKind.RETRACT):
-            spans.append((float(t[a]), float(t[min(b, len(t) - 1)]), kind))
+        if kind not in (SegmentKind.APPROACH, SegmentKind.RETRACT):
+            continue
+        t0, t1 = float(t[a]), float(t[min(b, len(t) - 1)])
+        if spans and spans[-1][2] is kind and spans[-1][1] == t0:
+            t0 = spans.pop()[0]
+        spans.append((t0, t1, kind))
     return spans
 
 
 def shade_moves(ax: Axes, spans: Sequence[tuple[float, float, SegmentKind]]) -> None:
-    """Light bands behind the approach and retract moves (from :func:`move_spans`)."""
-    for t0, t1, kind in spans:
-        ax.axvspan(t0, t1, color=KIND_COLOURS[kind], alpha=0.12, lw=0)
+    """Light bands behind the approach and retract moves (from :func:`move_spans`), over the
+    whole height of ``ax``; one artist for all of them."""
+    from matplotlib.collections import PolyCollection
+
+    if not spans:
+        return
+    verts = [[(t0, 0.0), (t0, 1.0), (t1, 1.0), (t1, 0.0)] for t0, t1, _ in spans]
+    colours = [KIND_COLOURS[kind] for _, _, kind in spans]
+    bands = PolyCollection(
+        verts, facecolors=colours, alpha=0.12, linewidths=0, transform=ax.get_xaxis_transform()
+    )
+    ax.add_collection(bands, autolim=False)
 
 
-def limit_lines(
-    ax: Axes, values: NDArray[np.float64], limits: Sequence[float], unit: str
-) -> None:
+def limit_lines(ax: Axes, values: NDArray[np.float64], limits: Sequence[float], unit: str) -> None:
     """Dashed limit lines; a limit far outside ``values`` is named in a note, not drawn.
 
     A limit is far outside when it lies more than 0.8 of the values' range beyond them.
@@ -90,7 +142,7 @@ def limit_lines(
     off = []
     for lim in limits:
         if lo_view <= lim <= hi_view:
-            ax.axhline(lim, color=_LIMIT_COLOUR, ls="--", lw=1.0)
+            hline(ax, lim, color=LIMIT_COLOUR, lw=1.0)
         else:
             off.append(lim)
     if not off:
@@ -101,5 +153,5 @@ def limit_lines(
         text = ("limits " if len(off) > 1 else "limit ") + ", ".join(f"{v:.3g}" for v in off)
     ax.text(
         1.0, 1.01, f"{text} {unit} (off scale)", transform=ax.transAxes, ha="right",
-        va="bottom", fontsize=7.5, color=_LIMIT_COLOUR,
+        va="bottom", fontsize=7.5, color=LIMIT_COLOUR,
     )  # fmt: skip

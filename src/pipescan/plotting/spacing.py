@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from pipescan.plotting.canvas import new_figure
-from pipescan.plotting.series import Layout
+from pipescan.plotting.series import Layout, hline
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -59,7 +59,7 @@ def spacing_figure(plan: Plan) -> Figure | None:
     k = np.arange(1, gaps.size + 1)
     label = "true gap \u2212 d, between sweeps k\u22121 and k"
     ax.bar(k, err_mm, color="#1f77b4", width=0.8, label=label)
-    ax.axhline(0.0, color="k", lw=0.8)
+    hline(ax, 0.0, color="k", lw=0.8, ls="-")
     ax.set_title(
         f"Achieved sweep spacing: d = {d * 1e3:.3f} mm, method = {spacing.method.value}, "
         f"max |error| = {spacing.e_abs * 1e3:.3g} mm ({spacing.e_rel_pct:.3g} %)",
