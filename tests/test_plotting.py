@@ -275,3 +275,59 @@ def test_pictures_leave_pyplot_and_the_backend_alone(tmp_path):
     )
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
+
+
+@pytest.fixture(scope="module")
+def fine_plan():
+    """A short meander sampled at 1 ms: more samples than the plots have pixel columns."""
+    cfg = {"weld": {"type": "branch"}, "scan": {"span": 0.2}, "motion": {"sample_time": 0.001}}
+    return plan_scan(config_from_dict(cfg))
+
+
+def test_time_plots_are_decimated_and_keep_the_extremes(fine_plan):
+    from pipescan.plotting.canvas import axes_columns
+
+    traj = fine_plan.trajectory
+    n = len(traj.t)
+    fig = joints_figure(fine_plan)
+    axes = np.asarray(fig.axes[:12]).reshape(4, 3)
+    columns = axes_columns(axes[0, 0])
+    assert n > 10 * columns
+    for j in range(4):
+        scale = 1.0 if j == 2 else 180.0 / math.pi
+        for c, values in enumerate((traj.q, traj.dq, traj.ddq)):
+            (line,) = [ln for ln in axes[j, c].get_lines() if ln.get_linestyle() == "-"]
+            x, y = line.get_xdata(), line.get_ydata()
+            assert len(y) <= 2 * columns + 2
+            assert x[0] == traj.t[0] and x[-1] == traj.t[-1]
+            np.testing.assert_allclose([y.min(), y.max()], scale * np.array(
+                [values[:, j].min(), values[:, j].max()]), rtol=1e-12)  # fmt: skip
+    fig = margins_figure(fine_plan)
+    tilt = np.degrees(traj.tilt)
+    (line,) = [ln for ln in fig.axes[3].get_lines() if ln.get_linestyle() == "-"]
+    assert len(line.get_ydata()) <= 2 * axes_columns(fig.axes[3]) + 2 < n
+    np.testing.assert_allclose(np.nanmax(line.get_ydata()), np.nanmax(tilt), rtol=1e-12)
+    np.testing.assert_allclose(np.nanmin(line.get_ydata()), np.nanmin(tilt), rtol=1e-12)
+
+
+def test_path_lines_take_the_style_asked_for(meander_plan):
+    """draw_path honours alpha and clipping (the animation's faint path under the trail)."""
+    from pipescan.plotting.canvas import new_figure
+    from pipescan.plotting.scene3d import draw_path, path_samples
+
+    fig = new_figure(figsize=(4, 3))
+    ax = fig.add_subplot(projection="3d")
+    traj = meander_plan.trajectory
+    lines = draw_path(ax, traj, alpha=0.4, clip=True, samples=path_samples(traj, 1e-3))
+    assert {line.get_label() for line in lines} == {k.value for k in traj.kinds}
+    assert all(line.get_alpha() == 0.4 for line in lines)
+    assert all(line._axlim_clip for line in lines)
+    # every segment's ends are drawn: each sample's point lies on the line of its kind
+    x = np.asarray(traj.x)[:, :3]
+    for line in lines:
+        pts = np.column_stack(line.get_data_3d())
+        kind = next(k for k in traj.kinds if k.value == line.get_label())
+        ends = [i for i in range(len(traj.t)) if traj.kinds[traj.segment[i]] is kind and (
+            i == 0 or traj.segment[i - 1] != traj.segment[i])]  # fmt: skip
+        for i in ends:
+            assert np.any(np.all(pts == x[i], axis=1)), (kind, i)
