@@ -331,3 +331,31 @@ def test_path_lines_take_the_style_asked_for(meander_plan):
             i == 0 or traj.segment[i - 1] != traj.segment[i])]  # fmt: skip
         for i in ends:
             assert np.any(np.all(pts == x[i], axis=1)), (kind, i)
+
+
+def test_encode_png_round_trips_through_an_independent_decoder():
+    import io
+
+    from pipescan.plotting.canvas import encode_png
+
+    rng = np.random.default_rng(4)
+    rgb = rng.integers(0, 256, (37, 53, 3), dtype=np.uint8)
+    rgb[:10] = 255  # flat rows, as in a picture
+    data = encode_png(rgb, dpi=110, text={"Software": "pipescan test"})
+    with Image.open(io.BytesIO(data)) as im:
+        im.load()  # Pillow checks every chunk's CRC and the zlib stream
+        assert im.format == "PNG" and im.mode == "RGB" and im.size == (53, 37)
+        np.testing.assert_array_equal(np.asarray(im), rgb)
+        assert im.info["Software"] == "pipescan test"
+        np.testing.assert_allclose(im.info["dpi"], (110, 110), atol=0.01)
+
+
+@pytest.mark.parametrize(
+    "bad", [np.zeros((4, 4), np.uint8), np.zeros((4, 4, 4), np.uint8), np.zeros((4, 4, 3)),
+            np.zeros((0, 4, 3), np.uint8)],  # fmt: skip
+)
+def test_encode_png_bad_input(bad):
+    from pipescan.plotting.canvas import encode_png
+
+    with pytest.raises(InputError, match=r"rgb: expected a non-empty \(height, width, 3\) array"):
+        encode_png(bad)

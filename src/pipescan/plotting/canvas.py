@@ -9,10 +9,14 @@ from __future__ import annotations
 
 import io
 import os
+import struct
+import zlib
+from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
+from numpy.typing import NDArray
 
 from pipescan.errors import InputError
 from pipescan.io.export import atomic_writer
@@ -22,12 +26,19 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-__all__ = ["DPI", "PNG_COMPRESS_LEVEL", "axes_columns", "new_figure", "save_figure"]
+__all__ = [
+    "DPI",
+    "PNG_COMPRESS_LEVEL",
+    "axes_columns",
+    "encode_png",
+    "new_figure",
+    "save_figure",
+]
 
 #: Resolution of the plan pictures [dots per inch].
 DPI = 110
-#: zlib level of the PNG files: 1 encodes about twice as fast as Pillow's default 6, for files
-#: about 10 % larger (the pictures are flat colours and lines, which compress well at any level).
+#: zlib level of the PNG files: 1 encodes several times faster than Pillow's default 6, for
+#: files about 10 % larger (flat colours and lines compress well at any level).
 PNG_COMPRESS_LEVEL = 1
 
 
@@ -63,9 +74,9 @@ def save_figure(fig: Figure, path: str | os.PathLike[str], *, dpi: float = DPI) 
     """Save ``fig`` as a PNG file to ``path`` atomically; returns the path.
 
     A figure of :func:`new_figure` (an Agg canvas at ``dpi``) is drawn once and its pixels are
-    encoded by Pillow as opaque RGB at zlib level :data:`PNG_COMPRESS_LEVEL`, with the
-    ``Software`` text matplotlib writes. Any other figure (a pyplot one, another resolution) is
-    written by ``savefig`` at the same level.
+    written by :func:`encode_png` as opaque RGB, with the ``Software`` text matplotlib writes.
+    Any other figure (a pyplot one, another resolution) is written by ``savefig`` at zlib
+    level :data:`PNG_COMPRESS_LEVEL`.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
@@ -83,10 +94,49 @@ def save_figure(fig: Figure, path: str | os.PathLike[str], *, dpi: float = DPI) 
 
 def _encode_png(canvas: FigureCanvasAgg, buf: io.BytesIO, dpi: float) -> None:
     import matplotlib
-    from PIL import Image, PngImagePlugin
 
     canvas.draw()
-    image = Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3])
-    info = PngImagePlugin.PngInfo()
-    info.add_text("Software", f"Matplotlib version{matplotlib.__version__}, https://matplotlib.org/")
-    image.save(buf, format="png", compress_level=PNG_COMPRESS_LEVEL, pnginfo=info, dpi=(dpi, dpi))
+    rgb = np.asarray(canvas.buffer_rgba())[..., :3]
+    software = f"Matplotlib version{matplotlib.__version__}, https://matplotlib.org/"
+    buf.write(encode_png(rgb, dpi=dpi, text={"Software": software}))
+
+
+def _chunk(kind: bytes, data: bytes) -> bytes:
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+
+def encode_png(
+    rgb: NDArray[np.uint8], *, dpi: float = DPI, text: Mapping[str, str] | None = None
+) -> bytes:
+    """An 8-bit RGB PNG file of the pixels ``rgb``, shape (height, width, 3).
+
+    The rows are stored unfiltered and deflated at zlib level :data:`PNG_COMPRESS_LEVEL`:
+    for flat-coloured pictures of lines and text that compresses as well as Pillow's
+    per-row adaptive filters, at about a third of the time. ``dpi`` is written as the
+    physical pixel size (``pHYs``), ``text`` as Latin-1 ``tEXt`` chunks.
+
+    Raises
+    ------
+    InputError
+        If ``rgb`` is not a non-empty ``(height, width, 3)`` array of ``uint8``.
+    """
+    pixels = np.asarray(rgb)
+    if pixels.dtype != np.uint8 or pixels.ndim != 3 or pixels.shape[2] != 3 or 0 in pixels.shape:
+        raise InputError(
+            f"rgb: expected a non-empty (height, width, 3) array of uint8, got "
+            f"{pixels.dtype} of shape {pixels.shape}"
+        )
+    height, width, _ = pixels.shape
+    rows = np.zeros((height, 3 * width + 1), dtype=np.uint8)  # filter byte 0: none
+    rows[:, 1:] = pixels.reshape(height, -1)
+    per_metre = round(dpi / 0.0254)
+    parts = [
+        b"\x89PNG\r\n\x1a\n",
+        _chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)),
+        _chunk(b"pHYs", struct.pack(">IIB", per_metre, per_metre, 1)),
+    ]
+    for key, value in (text or {}).items():
+        parts.append(_chunk(b"tEXt", key.encode("latin-1") + b"\0" + value.encode("latin-1")))
+    parts.append(_chunk(b"IDAT", zlib.compress(rows.tobytes(), PNG_COMPRESS_LEVEL)))
+    parts.append(_chunk(b"IEND", b""))
+    return b"".join(parts)
