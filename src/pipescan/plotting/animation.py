@@ -161,6 +161,52 @@ def _still_scene(
     return ax, samples
 
 
+def _blit_frames(
+    fig: Figure,
+    ax: Axes3D,
+    plan: Plan,
+    frames: NDArray[np.intp],
+    arms: NDArray[np.float64],
+    kept: NDArray[np.intp],
+    speed_note: str,
+) -> _PaletteFrames:
+    """Render the frames: the still scene drawn once, then per frame restored and only the
+    moving artists (trail, arm, joints, tip, title) drawn on top of it (blitting)."""
+    traj = plan.trajectory
+    t = np.asarray(traj.t)
+    x = np.asarray(traj.x)[:, :3]
+    segment = np.asarray(traj.segment)
+    duration = float(t[-1] - t[0])
+    (trail,) = ax.plot([], [], [], color="k", lw=1.2)
+    (arm,) = ax.plot([], [], [], color="#303030", lw=4.0, solid_capstyle="round")
+    (joints,) = ax.plot([], [], [], "o", color="#ff9f1c", mec="k", mew=0.6, ms=6)
+    (tip,) = ax.plot([], [], [], "v", color="#e41a1c", mec="k", mew=0.6, ms=7)
+    title = ax.set_title("", fontsize=11)
+    moving = (trail, arm, joints, tip, title)
+    for artist in moving:
+        artist.set_animated(True)
+    canvas = cast("FigureCanvasAgg", fig.canvas)  # new_figure attaches an Agg canvas
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    gif = _PaletteFrames()
+    for k, i in enumerate(frames.tolist()):
+        pts = arms[k]
+        way = np.concatenate([x[kept[: np.searchsorted(kept, i)]], x[i : i + 1]])
+        trail.set_data_3d(way[:, 0], way[:, 1], way[:, 2])
+        arm.set_data_3d(pts[:, 0], pts[:, 1], pts[:, 2])
+        joints.set_data_3d(pts[:2, 0], pts[:2, 1], pts[:2, 2])
+        tip.set_data_3d(pts[-1:, 0], pts[-1:, 1], pts[-1:, 2])
+        kind = traj.kinds[int(segment[i])]
+        title.set_text(
+            f"t = {t[i] - t[0]:5.1f} s of {duration:.1f} s   ({kind.value}, {speed_note})"
+        )
+        canvas.restore_region(background)
+        for artist in moving:
+            ax.draw_artist(artist)
+        gif.add_rgba(np.asarray(canvas.buffer_rgba()))
+    return gif
+
+
 def write_animation(
     plan: Plan,
     path: str | os.PathLike[str],
@@ -201,7 +247,6 @@ def write_animation(
     fps = _check_positive("fps", fps)
     traj = plan.trajectory
     t = np.asarray(traj.t)
-    x = np.asarray(traj.x)[:, :3]
     frames = frame_samples(t, fps=fps, seconds=seconds)
     arms = link_points(plan.manipulator.design, np.asarray(traj.q)[frames])[:, 1:, :]
     duration = float(t[-1] - t[0])
@@ -209,41 +254,7 @@ def write_animation(
 
     fig = new_figure(figsize=(8, 6), dpi=dpi)
     ax, kept = _still_scene(fig, plan, arms)  # the trail: through ``kept`` up to the sample
-    (trail,) = ax.plot([], [], [], color="k", lw=1.2)
-    (arm,) = ax.plot([], [], [], color="#303030", lw=4.0, solid_capstyle="round")
-    (joints,) = ax.plot([], [], [], "o", color="#ff9f1c", mec="k", mew=0.6, ms=6)
-    (tip,) = ax.plot([], [], [], "v", color="#e41a1c", mec="k", mew=0.6, ms=7)
-    title = ax.set_title("", fontsize=11)
     speed_note = "real time" if speedup <= 1.0 + 1e-9 else f"{speedup:.1f}x real time"
-    segment = np.asarray(traj.segment)
-
-    def update(k: int) -> None:
-        i = int(frames[k])
-        pts = arms[k]
-        way = np.concatenate([x[kept[: np.searchsorted(kept, i)]], x[i : i + 1]])
-        trail.set_data_3d(way[:, 0], way[:, 1], way[:, 2])
-        arm.set_data_3d(pts[:, 0], pts[:, 1], pts[:, 2])
-        joints.set_data_3d(pts[:2, 0], pts[:2, 1], pts[:2, 2])
-        tip.set_data_3d(pts[-1:, 0], pts[-1:, 1], pts[-1:, 2])
-        kind = traj.kinds[int(segment[i])]
-        title.set_text(
-            f"t = {t[i] - t[0]:5.1f} s of {duration:.1f} s   ({kind.value}, {speed_note})"
-        )
-
-    moving = (trail, arm, joints, tip, title)
-    # The camera does not move: draw the still scene once, then per frame restore it and draw
-    # only the moving artists on top (blitting).
-    for artist in moving:
-        artist.set_animated(True)
-    canvas = cast("FigureCanvasAgg", fig.canvas)  # new_figure attaches an Agg canvas
-    canvas.draw()
-    background = canvas.copy_from_bbox(fig.bbox)
-    gif = _PaletteFrames()
-    for k in range(len(frames)):
-        update(k)
-        canvas.restore_region(background)
-        for artist in moving:
-            ax.draw_artist(artist)
-        gif.add_rgba(np.asarray(canvas.buffer_rgba()))
+    gif = _blit_frames(fig, ax, plan, frames, arms, kept, speed_note)
     gif.write(target, fps)
     return target
