@@ -15,6 +15,7 @@ from pipescan.plotting.series import (
     LIMIT_COLOUR,
     Layout,
     draw_decimated,
+    in_view_ticks,
     limit_lines,
     move_spans,
     shade_moves,
@@ -105,8 +106,9 @@ def joints_figure(plan: Plan) -> Figure:
             ax.set_ylabel(f"{_JOINT_LABELS[j]} {_TITLES[c]} [{units[c]}]", fontsize=9)
             ax.grid(alpha=0.3)
             ax.tick_params(labelsize=8)
-            if j == 0:
-                ax.set_title(_TITLES[c].capitalize(), fontsize=11)
+            in_view_ticks(ax)
+            if j == 0:  # at y = 1: nothing of the axes stands above it to make room for
+                ax.set_title(_TITLES[c].capitalize(), fontsize=11, y=1.0)
     for c in range(3):
         axes[3, c].set_xlabel("time t [s]")
     _legend(fig)

@@ -12,6 +12,7 @@ from pipescan.plotting.series import (
     LIMIT_COLOUR,
     Layout,
     hline,
+    in_view_ticks,
     move_spans,
     plot_series,
     shade_moves,
@@ -40,6 +41,7 @@ def _finish(ax: Axes, ylabel: str) -> None:
     ax.set_ylabel(ylabel)
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
+    in_view_ticks(ax)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.005, 1.0))
 
 

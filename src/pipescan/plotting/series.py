@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -18,6 +19,7 @@ from pipescan.plotting.kinds import KIND_COLOURS, segment_runs
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.lines import Line2D
+    from matplotlib.ticker import Locator
 
     from pipescan.planning.trajectory import Trajectory
 
@@ -26,6 +28,7 @@ __all__ = [
     "Layout",
     "draw_decimated",
     "hline",
+    "in_view_ticks",
     "limit_lines",
     "move_spans",
     "plot_series",
@@ -50,6 +53,31 @@ class Layout:
     top: float
     wspace: float = 0.2
     hspace: float = 0.2
+
+
+@functools.cache
+def _in_view_locator() -> type[Locator]:
+    from matplotlib.ticker import AutoLocator
+
+    class InViewLocator(AutoLocator):
+        """matplotlib's default tick locator, without the ticks it places beyond the view
+        (which an axis makes as artists and then does not draw)."""
+
+        def __call__(self) -> Sequence[float]:
+            locs = np.asarray(super().__call__(), dtype=float)
+            if self.axis is None:
+                return locs.tolist()
+            lo, hi = sorted(self.axis.get_view_interval())
+            tol = 1e-9 * max(hi - lo, 1e-300)
+            return locs[(locs >= lo - tol) & (locs <= hi + tol)].tolist()
+
+    return InViewLocator
+
+
+def in_view_ticks(ax: Axes) -> None:
+    """Give both axes of ``ax`` the default ticks, only those inside the view."""
+    ax.xaxis.set_major_locator(_in_view_locator()())
+    ax.yaxis.set_major_locator(_in_view_locator()())
 
 
 def plot_series(

@@ -64,6 +64,7 @@ def spacing_figure(plan: Plan) -> Figure | None:
         f"Achieved sweep spacing: d = {d * 1e3:.3f} mm, method = {spacing.method.value}, "
         f"max |error| = {spacing.e_abs * 1e3:.3g} mm ({spacing.e_rel_pct:.3g} %)",
         fontsize=11,
+        y=1.0,
     )
     ax.set_xlabel("gap number k (along the weld)" + _closing_note(spacing))
     ax.set_ylabel("spacing error (true arc length - d) [mm]")
