@@ -3,7 +3,8 @@
 Run: ``python benchmarks/bench_plots.py [--repeat N] [--no-large]``. Prints, from one run:
 
 * the CPU time (``time.process_time``) of the four pictures of the built-in default plan
-  (``scene.png``, ``joints.png``, ``margins.png``, ``spacing.png``), and of each picture alone;
+  (``scene.png``, ``joints.png``, ``margins.png``, ``spacing.png``), and of each picture alone,
+  target 1 s; and of the first call, which also imports matplotlib and loads its fonts;
 * the same for a large plan: the default with ``motion.sample_time = 0.0005`` and
   ``scan.spacing = 0.01`` (millions of samples), whose time series are decimated to the pixel
   columns they fill, so it should draw in about the time of the default.
@@ -65,7 +66,10 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as d:
         out = Path(d)
         plan = plan_scan(load_config(None))
-        pictures.write_plan_figures(plan, out)  # warm up: imports, font cache
+        t0 = time.process_time()
+        pictures.write_plan_figures(plan, out)  # the first call also imports matplotlib
+        first = time.process_time() - t0
+        print(f"default plan, first call in this process (imports, fonts): {first:.3f} s CPU")
         _report("default plan", plan, out, args.repeat)
         if not args.no_large:
             text = resources.files("pipescan.data").joinpath("default.toml").read_text()
