@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from pipescan.io.config import key_of
 from pipescan.plotting.canvas import new_figure
 from pipescan.plotting.series import (
     LIMIT_COLOUR,
@@ -30,9 +31,9 @@ __all__ = ["MARGINS_LAYOUT", "margins_figure"]
 MARGINS_LAYOUT = Layout(left=0.047, right=0.758, bottom=0.059, top=0.91, hspace=0.125)
 
 
-def _threshold(ax: Axes, key: str, value: float, unit: str) -> None:
-    """The dashed threshold line of the config key ``checks.<key>``, in the legend."""
-    label = f"threshold checks.{key} = {value:g} {unit}"
+def _threshold(ax: Axes, parameter: str, value: float, unit: str) -> None:
+    """The dashed threshold line of ``ChecksSpec.<parameter>``, named by its config key."""
+    label = f"threshold {key_of('ChecksSpec', parameter)} = {value:g} {unit}"
     hline(ax, value, color=LIMIT_COLOUR, lw=1.0, label=label)
 
 
