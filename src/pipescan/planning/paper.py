@@ -18,9 +18,9 @@ Paper section 3.1, eqs. 19, 20, 25, 26.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -173,7 +173,7 @@ class PaperComparison:
                 return r
         raise KeyError(method)
 
-    def to_dict(self) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, Mapping[str, float] | Mapping[str, Mapping[str, float | None]]]:
         """``{"methods": {name: figures}, "case": inputs, "paper": printed figures}``."""
         return {
             "methods": {r.method.value: r.to_dict() for r in self.results},
