@@ -236,8 +236,11 @@ def test_example_config_rejects_unknown_names(capsys):
         example_config("tee")
     with pytest.raises(ConfigError, match=r"scan\.pattern = 'spiral'"):
         example_config("branch", "spiral")
-    with pytest.raises(SystemExit):
-        main(["example-config", "tee"])
+    capsys.readouterr()
+    assert main(["example-config", "tee"]) == 2  # bad input: exit 2, one line, the valid words
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "weld.type = 'tee': must be one of" in err[0]
+    assert all(w in err[0] for w in WELD_TYPE_NAMES)
 
 
 def test_config_file_with_a_byte_order_mark_loads(tmp_path):

@@ -59,9 +59,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="print a commented, working example config for a weld type",
         description="Print a commented example config (TOML) for WELD.",
     )
-    e.add_argument("weld", metavar="WELD", choices=("circumferential", "longitudinal", "elbow",
-                                                    "branch"),
-                   help="circumferential, longitudinal, elbow or branch")  # fmt: skip
+    # the weld types come from the registry when the command runs (the parser stays light);
+    # an unknown word is refused there with the list of the registered ones
+    e.add_argument("weld", metavar="WELD",
+                   help="a weld type: circumferential, longitudinal, elbow, branch, or another "
+                        "registered one")  # fmt: skip
     e.add_argument("--pattern", choices=("simple", "meander"), default="meander")
     e.set_defaults(func=_example)
 
