@@ -23,6 +23,7 @@ from pipescan.errors import (
     ConfigError,
     InputError,
     LimitError,
+    ParameterError,
     PipescanError,
     SingularityError,
     UnreachableError,
@@ -51,6 +52,7 @@ if TYPE_CHECKING:  # the names as the type checker sees them; at run time they l
         parameter_at_arc_length,
         spacing_parameters,
     )
+    from pipescan.geometry.welds import Weld, register_weld
     from pipescan.io.config import PlanConfig, config_from_dict, config_from_text, load_config
     from pipescan.io.export import write_report_json, write_trajectory_csv
     from pipescan.kinematics import (
@@ -65,7 +67,8 @@ if TYPE_CHECKING:  # the names as the type checker sees them; at run time they l
     from pipescan.planning.checks import Report, Violation
     from pipescan.planning.checks_spec import ChecksSpec
     from pipescan.planning.motion_spec import MotionSpec
-    from pipescan.planning.planner import Plan, plan_scan
+    from pipescan.planning.planner import Plan, StreamedPlan, plan_scan, stream_plan
+    from pipescan.planning.samples import SampleBlock
     from pipescan.planning.scan import ScanPath, build_scan
     from pipescan.planning.scan_spec import Pattern, ScanSpec
     from pipescan.planning.segments import PathSegment, SegmentKind
@@ -78,6 +81,7 @@ __all__ = [
     # errors
     "PipescanError",
     "InputError",
+    "ParameterError",
     "ConfigError",
     "UnreachableError",
     "SingularityError",
@@ -111,6 +115,8 @@ __all__ = [
     "LongitudinalWeld",
     "ElbowWeld",
     "BranchWeld",
+    "Weld",
+    "register_weld",
     "Pattern",
     "ScanSpec",
     "ScanPath",
@@ -126,6 +132,9 @@ __all__ = [
     "config_from_text",
     "Plan",
     "plan_scan",
+    "stream_plan",
+    "StreamedPlan",
+    "SampleBlock",
     "Trajectory",
     "Report",
     "Violation",
@@ -156,7 +165,11 @@ _LAZY: dict[str, str] = {
     **dict.fromkeys(
         ("PlanConfig", "load_config", "config_from_dict", "config_from_text"), "pipescan.io.config"
     ),
-    **dict.fromkeys(("Plan", "plan_scan"), "pipescan.planning.planner"),
+    **dict.fromkeys(("Weld", "register_weld"), "pipescan.geometry.welds"),
+    **dict.fromkeys(
+        ("Plan", "plan_scan", "stream_plan", "StreamedPlan"), "pipescan.planning.planner"
+    ),
+    "SampleBlock": "pipescan.planning.samples",
     "Trajectory": "pipescan.planning.trajectory",
     **dict.fromkeys(("Report", "Violation"), "pipescan.planning.checks"),
     **dict.fromkeys(("write_trajectory_csv", "write_report_json"), "pipescan.io.export"),
