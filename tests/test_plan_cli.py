@@ -251,7 +251,8 @@ def test_plan_directory_is_replaced_whole(tmp_path, capsys):
     """A second run replaces the plan directory: nothing of an earlier run is left beside it
     (the earlier writer left an old run's pictures beside the new trajectory)."""
     out = tmp_path / "out"
-    out.mkdir()
+    assert main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(out)]) == 0
+    capsys.readouterr()
     (out / "01_overview.png").write_bytes(b"old picture")
     (out / "trajectory.csv").write_text("old")
     rc = main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(out)])
@@ -289,6 +290,20 @@ def test_a_directory_of_other_files_is_not_replaced(tmp_path, capsys):
     assert rc == 2 and len(lines) == 1
     assert re.search(r"-o .*mine: holds 'notes\.txt', which is not a file of a plan", lines[0])
     assert _snapshot(out) == {"notes.txt": b"keep me"}
+
+
+def test_a_directory_of_pictures_that_holds_no_plan_is_not_replaced(tmp_path, capsys):
+    """Pictures alone are no plan: a folder of them is refused, not replaced (and lost)."""
+    out = tmp_path / "photos"
+    out.mkdir()
+    (out / "holiday.png").write_bytes(b"a picture of mine")
+    (out / "report.json").write_text('{"schema": "someone-else/1"}')
+    rc = main(["plan", str(_write(tmp_path)), "--no-plots", "-o", str(out)])
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(lines) == 1
+    assert re.search(r"-o .*photos: is not empty and holds no plan", lines[0])
+    assert _snapshot(out) == {"holiday.png": b"a picture of mine",
+                              "report.json": b'{"schema": "someone-else/1"}'}  # fmt: skip
 
 
 def test_binary_trajectory_on_request(tmp_path, capsys):

@@ -138,23 +138,40 @@ def _check_animation_path(path: Path, out: Path) -> None:
 _PLAN_FILES = frozenset({"trajectory.csv", "report.json", "trajectory.h5", "plan.html"})
 
 
-def _check_replaceable(out: Path) -> None:
-    """Refuse an existing output directory that holds anything but a plan's files.
+def _is_plan_report(path: Path) -> bool:
+    """Whether ``path`` is a plan's ``report.json`` (its ``schema`` is pipescan's)."""
+    import json
 
-    The plan directory is replaced as a whole, so a directory of other files (``-o .``) must
-    not be taken for one.
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError):
+        return False
+    return isinstance(data, dict) and str(data.get("schema", "")).startswith("pipescan.report/")
+
+
+def _check_replaceable(out: Path) -> None:
+    """Refuse an existing output directory that is not empty and not a plan's directory.
+
+    The plan directory is replaced as a whole, so only an empty directory or one that holds a
+    plan -- a pipescan ``report.json`` and nothing but a plan's files -- may be replaced; a
+    directory of other files (``-o .``, a folder of pictures) must not be taken for one.
     """
     from pipescan.errors import InputError
 
     if not out.is_dir():
         return
-    for entry in sorted(out.iterdir()):
+    entries = sorted(out.iterdir())
+    if not entries:
+        return
+    hint = "the plan directory is replaced whole: give a new directory, an empty one or a plan's"
+    for entry in entries:
         plan_file = entry.name in _PLAN_FILES or entry.suffix.lower() in (".png", ".gif")
         if not (plan_file and entry.is_file()):
-            raise InputError(
-                f"-o {out}: holds {entry.name!r}, which is not a file of a plan; the plan "
-                "directory is replaced whole: give a new directory, an empty one or a plan's"
-            )
+            raise InputError(f"-o {out}: holds {entry.name!r}, which is not a file of a plan; "
+                             + hint)  # fmt: skip
+    if not _is_plan_report(out / "report.json"):
+        raise InputError(f"-o {out}: is not empty and holds no plan (no pipescan report.json); "
+                         + hint)  # fmt: skip
 
 
 def _plan(args: argparse.Namespace) -> int:
