@@ -134,9 +134,13 @@ CATALOGUE = [
      _toml(extra="[design]\nzk = 0.5"), r"unreachable.*design\.zk"),
     # far more samples than any disk holds (petabytes of CSV): refused before any is taken
     ("tiny sample time: too many samples", _toml(extra="[motion]\nsample_time = 1e-12"),
-     r"motion\.sample_time = 1e-12: .* samples, more than the .* samples whose files fit"),
+     r"motion\.sample_time = 1e-12: .* samples, more than the .* samples whose files fit in half"),
     ("tiny path jerk: too many samples", _toml(extra="[motion]\njerk = 1e-30"),
      r"motion\.sample_time = .*samples, more than the .*motion\.jerk"),
+    # a sweep length typed in millimetres (30 km sweeps): named as a unit slip, at once
+    ("sweep length in millimetres",
+     _toml(span=0.1).replace("sweep_length = 0.03", "sweep_length = 30000.0"),
+     r"motion\.sample_time = .*a scan path of .* m\).*in metres \(scan\.sweep_length"),
 ]  # fmt: skip
 
 

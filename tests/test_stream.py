@@ -113,11 +113,12 @@ def test_a_sample_budget_refuses_a_plan_before_sampling():
     from pipescan.errors import ParameterError
     from pipescan.planning.sampling import SampleBudget
 
-    SampleBudget(100, "that fit").check(1.0, 0.01)  # exactly 100: fits
+    SampleBudget(100, "that fit").check(1.0, 0.01, 0.5)  # exactly 100: fits
     with pytest.raises(ParameterError, match=r"^MotionSpec\.sample_time = 0\.01: the plan lasts "
-                       r"1\.5 s, which would take 150 samples, more than the 100 samples that "
-                       r"fit; raise MotionSpec\.sample_time"):  # fmt: skip
-        SampleBudget(100, "that fit").check(1.5, 0.01)
+                       r"1\.5 s \(a scan path of 0\.5 m\), which would take 150 samples, more "
+                       r"than the 100 samples that fit; check that the scan's lengths are in "
+                       r"metres .*, else raise MotionSpec\.sample_time"):  # fmt: skip
+        SampleBudget(100, "that fit").check(1.5, 0.01, 0.5)
     cfg = _config()
     path = build_scan(cfg.weld, cfg.scan)
     with pytest.raises(ParameterError, match="more than the 10 samples in the test"):

@@ -210,14 +210,22 @@ def _plan(args: argparse.Namespace) -> int:
 _CSV_ROW_BYTES, _H5_ROW_BYTES = 300, 233
 
 
+#: The share of the output file system's free space a plan's files may take.
+_DISK_SHARE = 0.5
+
+
 def _disk_budget(stage: Path, *, binary: bool) -> SampleBudget:
-    """The samples whose files fit in the free space of the output's file system."""
+    """The samples whose files fit in half the free space of the output's file system.
+
+    Half, so that a plan never fills a disk (a length given in millimetres would otherwise
+    run until it does).
+    """
     from pipescan.planning.planner import SampleBudget
 
     free = shutil.disk_usage(stage).free
     row = _CSV_ROW_BYTES + (_H5_ROW_BYTES if binary else 0)
-    return SampleBudget(int(free // row), f"whose files fit in the {free / 1e9:.3g} GB free "
-                        f"there (at least {row} bytes a sample)")  # fmt: skip
+    reason = f"whose files fit in half the {free / 1e9:.3g} GB free there ({row} bytes a sample)"
+    return SampleBudget(int(_DISK_SHARE * free // row), reason)
 
 
 def _write_plan(

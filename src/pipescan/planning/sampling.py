@@ -58,8 +58,11 @@ class SampleBudget:
     samples: int
     reason: str
 
-    def check(self, duration: float, sample_time: float) -> None:
+    def check(self, duration: float, sample_time: float, path_length: float) -> None:
         """Refuse a plan of ``duration`` [s] whose samples would not fit.
+
+        ``path_length`` [m], the scan path's, is named in the message: a path far longer than
+        the weld is the sign of a length given in the wrong unit.
 
         Raises
         ------
@@ -71,9 +74,11 @@ class SampleBudget:
             return
         raise ParameterError(
             "MotionSpec", "sample_time", sample_time,
-            f"the plan lasts {duration:.6g} s, which would take {expected:.3g} samples, more "
-            f"than the {self.samples:.3g} samples {self.reason}; raise MotionSpec.sample_time "
-            "or the path limits MotionSpec.speed, MotionSpec.acceleration, MotionSpec.jerk",
+            f"the plan lasts {duration:.6g} s (a scan path of {path_length:.6g} m), which would "
+            f"take {expected:.3g} samples, more than the {self.samples:.3g} samples "
+            f"{self.reason}; check that the scan's lengths are in metres (ScanSpec.sweep_length, "
+            "ScanSpec.spacing, ScanSpec.offset), else raise MotionSpec.sample_time or the path "
+            "limits MotionSpec.speed, MotionSpec.acceleration, MotionSpec.jerk",
         )  # fmt: skip
 
 
@@ -238,7 +243,8 @@ class TrajectoryStream:
         self.manipulator = manipulator
         self.timeline = plan_timeline(manipulator, segments, motion)
         if budget is not None:  # the retract, timed later, is a short joint move
-            budget.check(float(self.timeline.starts[-1]), motion.sample_time)
+            length = float(sum(seg.length for seg in segments))
+            budget.check(float(self.timeline.starts[-1]), motion.sample_time, length)
         self.sample_time = motion.sample_time
         self.rows = max(1, int(rows))
         self.progress = progress
