@@ -323,3 +323,30 @@ def test_binary_trajectory_on_request(tmp_path, capsys):
     lines = (out / "trajectory.csv").read_text().splitlines()[1:]
     q1 = np.array([float(ln.split(",")[CSV_COLUMNS.index("q1")]) for ln in lines])
     np.testing.assert_array_equal(data["q1"], q1)
+
+
+def test_sigterm_leaves_no_staging_directory_and_no_plan(tmp_path):
+    """A terminated run (a CI job cancelled, ``timeout``) cleans up as Ctrl-C does: exit 143,
+    no staging directory, no half plan."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    cfg = tmp_path / "long.toml"
+    cfg.write_text('[weld]\ntype = "branch"\n[motion]\nsample_time = 0.001\n')
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "pipescan", "plan", str(cfg), "--no-plots", "-o",
+         str(tmp_path / "out")],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    deadline = time.monotonic() + 60.0
+    while not list(tmp_path.glob(".out.staging-*")) and time.monotonic() < deadline:
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.01)
+    time.sleep(0.2)  # well inside the plan, which takes seconds
+    proc.send_signal(signal.SIGTERM)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143, (out, err)
+    assert err.strip().splitlines() == ["pipescan: terminated"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["long.toml"]
