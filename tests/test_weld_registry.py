@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import ClassVar
@@ -235,3 +236,66 @@ def test_a_registered_weld_type_plans_end_to_end(mitre):
         assert np.all(height >= 0.01 - 1e-9) and np.all(height <= 0.04 + 1e-9)
         np.testing.assert_allclose(height, block.v[sweep], rtol=0, atol=1e-9)
     assert n_scan > 100
+
+
+def test_a_weld_type_of_another_package_reaches_the_command_through_an_entry_point(
+    tmp_path, monkeypatch, capsys
+):
+    """An installed package names its weld module under the entry-point group
+    ``pipescan.welds``; the config layer and ``pipescan example-config`` then know the type,
+    with the example config that stands beside the module."""
+    from importlib import metadata
+
+    from pipescan.cli import main
+    from pipescan.geometry.welds import registry
+    from pipescan.io.config import config_from_text, example_config, weld_type_names
+
+    pkg = tmp_path / "site"
+    pkg.mkdir()
+    (pkg / "ring_plugin.py").write_text(
+        "from dataclasses import dataclass\n"
+        "from typing import ClassVar\n"
+        "from pipescan.geometry.welds import CircumferentialWeld, register_weld\n\n"
+        "@register_weld\n"
+        "@dataclass(frozen=True)\n"
+        "class PluginRingWeld(CircumferentialWeld):\n"
+        "    weld_type: ClassVar[str] = 'plugin-ring'\n"
+    )
+    example = '[weld]\ntype = "plugin-ring"\nradius = 0.25\n[scan]\npattern = "meander"\n'
+    (pkg / "plugin-ring.toml").write_text(example)
+    monkeypatch.syspath_prepend(str(pkg))
+    entry = metadata.EntryPoint("ring", "ring_plugin", registry.PLUGIN_GROUP)
+    seen = []
+
+    def entry_points(*, group):
+        seen.append(group)
+        return [entry] if group == registry.PLUGIN_GROUP else []
+
+    monkeypatch.setattr(registry.metadata, "entry_points", entry_points)
+    monkeypatch.setattr(registry, "_plugins_loaded", False)
+    monkeypatch.delitem(sys.modules, "ring_plugin", raising=False)
+    try:
+        assert "plugin-ring" in weld_type_names()
+        assert seen == [registry.PLUGIN_GROUP]
+        assert registry.load_weld_plugins() == ()  # once per process
+        cfg = config_from_text(example)
+        assert type(cfg.weld).__name__ == "PluginRingWeld" and cfg.weld.radius == 0.25
+        assert example_config("plugin-ring", "simple").startswith('[weld]\ntype = "plugin-ring"')
+        assert main(["example-config", "plugin-ring"]) == 0
+        assert 'type = "plugin-ring"' in capsys.readouterr().out
+    finally:
+        registry.WELD_TYPES.pop("plugin-ring", None)
+
+
+def test_a_broken_weld_plugin_is_named_in_one_line(monkeypatch):
+    from importlib import metadata
+
+    from pipescan.errors import InputError
+    from pipescan.geometry.welds import registry
+
+    entry = metadata.EntryPoint("broken", "no_such_module_here", registry.PLUGIN_GROUP)
+    monkeypatch.setattr(registry.metadata, "entry_points", lambda *, group: [entry])
+    monkeypatch.setattr(registry, "_plugins_loaded", False)
+    with pytest.raises(InputError, match=r"weld plug-in 'broken' \(no_such_module_here\) failed "
+                       r"to load: ModuleNotFoundError"):  # fmt: skip
+        registry.load_weld_plugins()

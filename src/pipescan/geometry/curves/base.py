@@ -25,7 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 from pipescan.errors import InputError
 from pipescan.geometry.curves.arctable import ArcTable, build_table
 
-__all__ = ["Curve", "Reversed", "TWO_PI", "Z0"]
+__all__ = ["Curve", "Reversed", "TWO_PI", "Z0", "check_range"]
 
 TWO_PI = 2.0 * np.pi
 Z0 = np.array([0.0, 0.0, 1.0])
@@ -65,7 +65,7 @@ def _positive(name: str, value: float) -> float:
     return v
 
 
-def _check_range(w0: float, w1: float, owner: str) -> tuple[float, float]:
+def check_range(w0: float, w1: float, owner: str) -> tuple[float, float]:
     w0, w1 = float(w0), float(w1)
     if not (np.isfinite(w0) and np.isfinite(w1) and w0 < w1):
         raise InputError(f"{owner} needs finite weld parameters w0 < w1, got {w0!r}, {w1!r}")

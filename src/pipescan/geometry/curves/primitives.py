@@ -17,12 +17,12 @@ from pipescan.geometry.curves.base import (
     TWO_PI,
     Z0,
     Curve,
-    _check_range,
     _params,
     _positive,
     _stack,
     _unit,
     _vec3,
+    check_range,
 )
 
 __all__ = ["Line", "AxialLine", "CircleArc", "ShiftedCurve"]
@@ -103,7 +103,7 @@ class AxialLine(Curve):
     z1: float
 
     def __post_init__(self) -> None:
-        _check_range(self.z0, self.z1, "AxialLine")
+        check_range(self.z0, self.z1, "AxialLine")
 
     @property
     def interval(self) -> tuple[float, float]:
@@ -210,7 +210,7 @@ class ShiftedCurve(Curve):
     w1: float
 
     def __post_init__(self) -> None:
-        _check_range(self.w0, self.w1, "ShiftedCurve")
+        check_range(self.w0, self.w1, "ShiftedCurve")
         object.__setattr__(self, "shift", np.asarray(self.shift, dtype=float).reshape(3))
 
     @property

@@ -15,11 +15,11 @@ from pipescan.errors import InputError
 from pipescan.geometry.curves.base import (
     TWO_PI,
     Curve,
-    _check_range,
     _params,
     _positive,
     _unit,
     _vec3,
+    check_range,
 )
 
 __all__ = ["Torus", "TorusCircle", "TorusOffsetCurve"]
@@ -177,7 +177,7 @@ class TorusOffsetCurve(Curve):
     w1: float
 
     def __post_init__(self) -> None:
-        _check_range(self.w0, self.w1, "TorusOffsetCurve")
+        check_range(self.w0, self.w1, "TorusOffsetCurve")
         if not (math.isfinite(self.v) and self.v >= 0.0):
             raise InputError(f"TorusOffsetCurve.v must be >= 0, got {self.v!r}")
 

@@ -37,7 +37,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import InputError, ParameterError
 from pipescan.geometry.arclength.quadrature import arc_length
-from pipescan.geometry.curves.base import TWO_PI, Curve, Reversed, _check_range
+from pipescan.geometry.curves.base import TWO_PI, Curve, Reversed, check_range
 from pipescan.geometry.curves.primitives import CircleArc
 from pipescan.geometry.surfaces import Surface
 from pipescan.validation import check_number
@@ -62,8 +62,6 @@ SCAN = "ScanSpec"
 
 #: A plotting grid: ``(label, X, Y, Z)`` with ``X, Y, Z`` of one shape ``(n, m)`` [m].
 Mesh = tuple[str, NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
-
-check_range = _check_range
 
 
 class Side(enum.Enum):

@@ -11,17 +11,33 @@ A weld type registers itself where it is defined::
 after which :data:`WELD_TYPES` maps ``"mitre"`` to the class. The weld's parameters are its
 dataclass fields with their defaults (``dataclasses.fields(cls)``), the owner named in its
 errors is the class name.
+
+A weld type of another package reaches the ``pipescan`` command through an entry point of the
+group ``pipescan.welds`` naming the module that defines it; in that package's
+``pyproject.toml``::
+
+    [project.entry-points."pipescan.welds"]
+    mitre = "mypackage.mitre"
+
+:func:`load_weld_plugins` imports those modules, which register their types as they are
+imported.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import importlib
+from importlib import metadata
 from typing import TypeVar
 
 from pipescan.errors import InputError
 from pipescan.geometry.welds.base import Weld
 
-__all__ = ["WELD_TYPES", "register_weld"]
+__all__ = ["PLUGIN_GROUP", "WELD_TYPES", "load_weld_plugins", "register_weld"]
+
+#: The entry-point group under which installed packages name their weld modules.
+PLUGIN_GROUP = "pipescan.welds"
+_plugins_loaded = False
 
 #: The weld classes by their type word (``Weld.weld_type``), in the order they were registered.
 WELD_TYPES: dict[str, type[Weld]] = {}
@@ -51,3 +67,36 @@ def register_weld(cls: W) -> W:
         raise InputError(f"weld type {word!r} is already registered by {taken.__name__}")
     WELD_TYPES[word] = cls
     return cls
+
+
+def load_weld_plugins() -> tuple[str, ...]:
+    """Import the weld modules that installed packages name under :data:`PLUGIN_GROUP`.
+
+    Each module registers its weld types as it is imported. The entry points are read once per
+    process; later calls return at once.
+
+    Returns
+    -------
+    tuple of str
+        The names of the entry points loaded by this call.
+
+    Raises
+    ------
+    InputError
+        A plug-in module that cannot be imported (named, with the cause).
+    """
+    global _plugins_loaded
+    if _plugins_loaded:
+        return ()
+    _plugins_loaded = True
+    loaded = []
+    for entry in metadata.entry_points(group=PLUGIN_GROUP):
+        try:
+            importlib.import_module(entry.value.split(":", 1)[0])
+        except Exception as exc:  # noqa: BLE001 - any failure of a plug-in is reported as one line
+            raise InputError(
+                f"weld plug-in {entry.name!r} ({entry.value}) failed to load: "
+                f"{type(exc).__name__}: {exc}"
+            ) from None
+        loaded.append(entry.name)
+    return tuple(loaded)

@@ -15,6 +15,7 @@ from collections.abc import Iterator, Mapping, Sequence
 
 from pipescan.errors import ConfigError, ParameterError, short_repr
 from pipescan.geometry.welds import WELD_TYPES, Side, Weld
+from pipescan.geometry.welds.registry import load_weld_plugins
 from pipescan.kinematics import Design, JointLimits, Manipulator
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.motion_spec import MotionSpec
@@ -68,7 +69,8 @@ def _read_table(table: str, keys: Sequence[Key], data: object) -> dict[Key, obje
 
 
 def _weld_class(data: object) -> type:
-    """The weld class that ``weld.type`` names (from the registry)."""
+    """The weld class that ``weld.type`` names (from the registry, plug-ins included)."""
+    load_weld_plugins()
     names = tuple(WELD_TYPES)
     missing = f"missing (required; {choice_rule(names).removeprefix('must be ')})"
     if data is None:

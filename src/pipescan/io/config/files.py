@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import sys
 import tomllib
 from importlib import resources
 from pathlib import Path
 
 from pipescan.errors import ConfigError
-from pipescan.geometry.welds import WELD_TYPES
+from pipescan.geometry.welds import WELD_TYPES, Weld
+from pipescan.geometry.welds.registry import load_weld_plugins
 from pipescan.planning.plan_config import PlanConfig
 from pipescan.planning.scan_spec import Pattern
 from pipescan.validation import choice_rule
@@ -66,6 +68,17 @@ def load_config(path: str | Path | None = None) -> PlanConfig:
     return config_from_text(text, source=str(p))
 
 
+def _example_text(cls: type[Weld]) -> str:
+    """The example config of a weld class: pipescan's own, else the one beside its module."""
+    name = f"{cls.weld_type}.toml"
+    if cls.__module__.startswith("pipescan."):
+        return _data_text(name)
+    module = sys.modules[cls.__module__]
+    if module.__file__ is None:
+        raise FileNotFoundError(name)
+    return (Path(module.__file__).parent / name).read_text(encoding="utf-8")
+
+
 def example_config(weld_type: str, pattern: str = "meander") -> str:
     """A commented, working example config for a weld type and scan pattern (TOML text).
 
@@ -73,7 +86,8 @@ def example_config(weld_type: str, pattern: str = "meander") -> str:
     ----------
     weld_type : str
         A registered ``weld.type`` word (``"circumferential"``, ``"longitudinal"``,
-        ``"elbow"``, ``"branch"``, ...); the example is the package's ``data/<word>.toml``.
+        ``"elbow"``, ``"branch"``, ...); the example is the package's ``data/<word>.toml``, or
+        for a weld type of another package the file ``<word>.toml`` beside its module.
     pattern : {"simple", "meander"}
 
     Raises
@@ -81,13 +95,14 @@ def example_config(weld_type: str, pattern: str = "meander") -> str:
     ConfigError
         An unknown weld type or pattern, or a weld type without an example file.
     """
+    load_weld_plugins()
     if weld_type not in WELD_TYPES:
         raise ConfigError("weld.type", choice_rule(WELD_TYPES), value=weld_type)
     patterns = [p.value for p in Pattern]
     if pattern not in patterns:
         raise ConfigError("scan.pattern", choice_rule(patterns), value=pattern)
     try:
-        text = _data_text(f"{weld_type}.toml")
+        text = _example_text(WELD_TYPES[weld_type])
     except FileNotFoundError:
         raise ConfigError("weld.type", "has no example config", value=weld_type) from None
     marker = 'pattern = "meander"'

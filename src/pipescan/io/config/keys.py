@@ -29,6 +29,7 @@ from dataclasses import MISSING, dataclass
 from pipescan.errors import ConfigError, ParameterError, PipescanError
 from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
 from pipescan.geometry.welds import WELD_TYPES
+from pipescan.geometry.welds.registry import load_weld_plugins
 from pipescan.kinematics import Design, JointLimits
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.motion_spec import MotionSpec
@@ -216,7 +217,8 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
 
 
 def weld_type_names() -> tuple[str, ...]:
-    """The registered ``weld.type`` words, in registration order."""
+    """The registered ``weld.type`` words, in registration order (plug-ins included)."""
+    load_weld_plugins()
     return tuple(WELD_TYPES)
 
 
