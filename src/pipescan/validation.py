@@ -30,7 +30,6 @@ __all__ = [
     "check_number",
     "check_numbers",
     "check_choice",
-    "check_integer",
     "choice_rule",
     "set_number",
     "set_numbers",
@@ -139,18 +138,6 @@ def check_numbers(
         check_number(owner, name, v, gt=gt, ge=ge, lt=lt, le=le, unit=unit, index=i)
         for i, v in enumerate(items)
     )
-
-
-def check_integer(
-    owner: str, name: str, value: object, *, ge: int | None = None, index: int | None = None
-) -> int:
-    """``value`` as an int (not a bool), at least ``ge``."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise ParameterError(owner, name, value, "must be an integer", index)
-    out = int(value)
-    if ge is not None and out < ge:
-        raise ParameterError(owner, name, value, f"must be an integer >= {ge}", index)
-    return out
 
 
 def choice_rule(choices: Iterable[object]) -> str:

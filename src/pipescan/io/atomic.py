@@ -16,7 +16,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
 
-__all__ = ["atomic_writer", "atomic_write_text", "staged_directory"]
+__all__ = ["atomic_temp", "atomic_writer", "atomic_write_text", "staged_directory"]
 
 
 def _umask() -> int:
@@ -26,7 +26,7 @@ def _umask() -> int:
 
 
 @contextlib.contextmanager
-def _atomic_temp(target: Path, suffix: str = ".tmp") -> Iterator[tuple[int, str]]:
+def atomic_temp(target: Path, suffix: str = ".tmp") -> Iterator[tuple[int, str]]:
     """A temporary file beside ``target``: yields its open descriptor and its name.
 
     On success the file gets the usual mode and is renamed to ``target``; on an exception it
@@ -59,7 +59,7 @@ def atomic_writer(path: str | os.PathLike[str], mode: str = "w") -> Iterator[IO]
     file object
         Write to it; on an exception the temporary file is removed and ``path`` is untouched.
     """
-    with _atomic_temp(Path(path)) as (fd, _):
+    with atomic_temp(Path(path)) as (fd, _):
         if "b" in mode:
             fh = os.fdopen(fd, mode)
         else:

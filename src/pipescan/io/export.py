@@ -8,9 +8,10 @@
 
 from __future__ import annotations
 
-from pipescan.io.atomic import _atomic_temp, atomic_write_text, atomic_writer, staged_directory
+from pipescan.io.atomic import atomic_write_text, atomic_writer, staged_directory
+from pipescan.io.columns import CSV_COLUMNS
 from pipescan.io.report_json import write_report_json
-from pipescan.io.trajectory_csv import CSV_CHUNK_ROWS, CSV_COLUMNS, CsvWriter, write_trajectory_csv
+from pipescan.io.trajectory_csv import CSV_CHUNK_ROWS, CsvWriter, write_trajectory_csv
 
 __all__ = [
     "atomic_writer",
@@ -22,5 +23,3 @@ __all__ = [
     "write_trajectory_csv",
     "write_report_json",
 ]
-
-_ = _atomic_temp  # kept importable from here for the animation writer

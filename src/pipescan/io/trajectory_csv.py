@@ -17,19 +17,12 @@ from typing import IO
 import numpy as np
 
 from pipescan.io.atomic import atomic_writer
+from pipescan.io.columns import CSV_COLUMNS, block_columns
 from pipescan.planning.samples import KIND_CODES, SampleBlock
 from pipescan.planning.trajectory import Trajectory
 
 __all__ = ["CSV_COLUMNS", "CSV_CHUNK_ROWS", "CsvWriter", "TrajectorySource", "block_rows",
            "write_csv_rows", "write_trajectory_csv"]  # fmt: skip
-
-#: The columns of ``trajectory.csv``, in order.
-CSV_COLUMNS: tuple[str, ...] = (
-    "t", "segment", "kind", "s",
-    "x", "y", "z", "phi", "dx", "dy", "dz", "dphi", "ddx", "ddy", "ddz", "ddphi",
-    "q1", "q2", "q3", "q4", "dq1", "dq2", "dq3", "dq4", "ddq1", "ddq2", "ddq3", "ddq4",
-    "u", "v",
-)  # fmt: skip
 
 #: Rows formatted at once (bounds the text held in memory).
 CSV_CHUNK_ROWS = 65536
@@ -38,10 +31,6 @@ CSV_CHUNK_ROWS = 65536
 TrajectorySource = Trajectory | Iterable[SampleBlock]
 
 _WORDS = [k.value for k in KIND_CODES]
-_VECTORS = (("x", ("x", "y", "z", "phi")), ("dx", ("dx", "dy", "dz", "dphi")),
-            ("ddx", ("ddx", "ddy", "ddz", "ddphi")), ("q", ("q1", "q2", "q3", "q4")),
-            ("dq", ("dq1", "dq2", "dq3", "dq4")),
-            ("ddq", ("ddq1", "ddq2", "ddq3", "ddq4")))  # fmt: skip
 
 
 def block_rows(source: TrajectorySource, rows: int) -> Iterator[SampleBlock]:
@@ -52,28 +41,22 @@ def block_rows(source: TrajectorySource, rows: int) -> Iterator[SampleBlock]:
             if a == 0 and len(block) <= rows:
                 yield block
             else:
-                sl = slice(a, a + rows)
-                yield SampleBlock(block.start + a, **{
-                    name: getattr(block, name)[sl]
-                    for name in ("t", "segment", "kind", "s", "x", "dx", "ddx", "q", "dq",
-                                 "ddq", "u", "v", "tilt")})  # fmt: skip
+                yield block.rows(a, a + rows)
 
 
 def write_csv_rows(block: SampleBlock, fh: IO[bytes]) -> None:
     """Write the CSV rows of a block (no header) to a binary file, UTF-8."""
     import polars as pl
 
-    columns = [
-        pl.Series("t", block.t),
-        pl.Series("segment", block.segment),
-        pl.Series("kind", _WORDS).gather(block.kind),
-        pl.Series("s", block.s),
-    ]
-    for field, names in _VECTORS:
-        arr = np.ascontiguousarray(getattr(block, field).T)
-        columns += [pl.Series(name, arr[j]) for j, name in enumerate(names)]
-    columns += [pl.Series("u", block.u, nan_to_null=True),
-                pl.Series("v", block.v, nan_to_null=True)]  # fmt: skip
+    values = block_columns(block)
+    columns = []
+    for name, arr in values.items():
+        if name == "kind":
+            columns.append(pl.Series("kind", _WORDS).gather(block.kind))
+        elif name in ("u", "v"):  # empty on the approach and retract rows
+            columns.append(pl.Series(name, arr, nan_to_null=True))
+        else:
+            columns.append(pl.Series(name, np.ascontiguousarray(arr)))
     pl.DataFrame(columns).write_csv(fh, include_header=False)
 
 

@@ -23,8 +23,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from pipescan.io.atomic import _atomic_temp
-from pipescan.io.trajectory_csv import CSV_COLUMNS, TrajectorySource, block_rows
+from pipescan.io.atomic import atomic_temp
+from pipescan.io.columns import COLUMN_UNITS, CSV_COLUMNS, block_columns
+from pipescan.io.trajectory_csv import TrajectorySource, block_rows
 from pipescan.planning.samples import KIND_CODES, SampleBlock
 
 if TYPE_CHECKING:
@@ -37,31 +38,6 @@ H5_SCHEMA = "pipescan.trajectory/1"
 #: Rows per HDF5 chunk.
 H5_CHUNK_ROWS = 32768
 
-_REVOLUTE = ("rad", "rad", "m", "rad")  # q1..q4; q3 is d3
-_TASK = ("m", "m", "m", "rad")  # x, y, z, phi
-#: The unit of every column.
-COLUMN_UNITS: dict[str, str] = {
-    "t": "s", "segment": "1", "kind": "1", "s": "m", "u": "m", "v": "m",
-    **{n: u for n, u in zip(CSV_COLUMNS[4:8], _TASK, strict=True)},
-    **{n: f"{u}/s" for n, u in zip(CSV_COLUMNS[8:12], _TASK, strict=True)},
-    **{n: f"{u}/s^2" for n, u in zip(CSV_COLUMNS[12:16], _TASK, strict=True)},
-    **{n: u for n, u in zip(CSV_COLUMNS[16:20], _REVOLUTE, strict=True)},
-    **{n: f"{u}/s" for n, u in zip(CSV_COLUMNS[20:24], _REVOLUTE, strict=True)},
-    **{n: f"{u}/s^2" for n, u in zip(CSV_COLUMNS[24:28], _REVOLUTE, strict=True)},
-}  # fmt: skip
-
-
-def _columns(block: SampleBlock) -> dict[str, NDArray[np.generic]]:
-    out: dict[str, NDArray[np.generic]] = {
-        "t": block.t, "segment": block.segment, "kind": block.kind.astype(np.int8), "s": block.s,
-    }  # fmt: skip
-    names = iter(CSV_COLUMNS[4:28])
-    for field in ("x", "dx", "ddx", "q", "dq", "ddq"):
-        arr = getattr(block, field)
-        for j in range(4):
-            out[next(names)] = arr[:, j]
-    out["u"], out["v"] = block.u, block.v
-    return out
 
 
 class H5Writer:
@@ -98,10 +74,10 @@ class H5Writer:
         n = len(block)
         if not n:
             return
-        for name, values in _columns(block).items():
+        for name, values in block_columns(block).items():
             ds = self.file[name]
             ds.resize((self.rows + n,))
-            ds[self.rows :] = values
+            ds[self.rows :] = values.astype(np.int8) if name == "kind" else values
         self.rows += n
 
     def close(self) -> None:
@@ -137,7 +113,7 @@ def write_trajectory_h5(
     Path
     """
     target = Path(path)
-    with _atomic_temp(target) as (fd, name):
+    with atomic_temp(target) as (fd, name):
         os.close(fd)  # h5py opens the temporary by its name
         with H5Writer(name, sample_time) as writer:
             for block in block_rows(trajectory, H5_CHUNK_ROWS):

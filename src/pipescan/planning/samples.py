@@ -118,6 +118,13 @@ class SampleBlock:
     def __len__(self) -> int:
         return int(self.t.shape[0])
 
+    def rows(self, start: int, stop: int) -> SampleBlock:
+        """The samples ``start:stop`` of this block, as a block of their own (views)."""
+        sl = slice(start, stop)
+        return SampleBlock(
+            self.start + start, **{name: getattr(self, name)[sl] for name in SAMPLE_FIELDS}
+        )
+
     def kind_words(self) -> list[str]:
         """The CSV word of each sample's kind (``approach``, ``sweep``...)."""
         words = [k.value for k in KIND_CODES]
