@@ -139,3 +139,18 @@ def test_planning_errors_name_the_file_keys():
     assert str(err) == "limits.jerk[1] = 0.0: must be > 0"
     err = as_config_error(UnreachableError("x unreachable; a smaller Design.zk (MotionSpec.home)"))
     assert str(err) == "x unreachable; a smaller design.zk (motion.home)"
+
+
+def test_check_trajectory_on_an_in_memory_trajectory_gives_the_plans_report():
+    """The in-memory entry point of the checks reports what the streamed checks reported."""
+    from pipescan.planning.checks import check_trajectory
+    from pipescan.planning.planner import spacing_summary
+
+    cfg = _config()
+    plan = plan_scan(cfg)
+    report = check_trajectory(
+        plan.trajectory, cfg.manipulator, cfg.checks, path_length=plan.path.length,
+        spacing=spacing_summary(plan.path, cfg.scan.method.value), inputs=cfg.tables,
+        part=cfg.weld,
+    )  # fmt: skip
+    assert report.to_dict() == plan.report.to_dict()

@@ -35,7 +35,8 @@ from pipescan.planning.checks.report import (
     Violation,
     jsonable,
 )
-from pipescan.planning.checks.run import PlanChecks, check_trajectory, spacing_violation
+from pipescan.planning.checks.run import PlanChecks, check_trajectory
+from pipescan.planning.checks.spacing import spacing_violation
 from pipescan.planning.checks.tilt import TiltCheck
 from pipescan.planning.checks.worst import LIMIT_RTOL, Check, WorstPerSegment
 

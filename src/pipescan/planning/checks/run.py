@@ -2,35 +2,21 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 
 from pipescan.kinematics.manipulator import Manipulator
 from pipescan.planning.checks.clearance import ClearanceCheck, Part
 from pipescan.planning.checks.joints import JointPositionCheck, joint_rate_checks
 from pipescan.planning.checks.margins import SingularityCheck
-from pipescan.planning.checks.report import Jsonable, Report, SpacingSummary, Violation
+from pipescan.planning.checks.report import Jsonable, Report, SpacingSummary
+from pipescan.planning.checks.spacing import spacing_violation
 from pipescan.planning.checks.tilt import TiltCheck
 from pipescan.planning.checks.worst import Check
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.samples import MotionKind, SampleBlock
 from pipescan.planning.trajectory import Trajectory
 
-__all__ = ["PlanChecks", "check_trajectory", "spacing_violation"]
-
-
-def spacing_violation(spacing: SpacingSummary | None, limit: float) -> Violation | None:
-    """The whole-plan ``spacing`` check: the worst sweep-gap error ``e_abs`` at most ``limit``."""
-    e_abs = None if spacing is None else spacing.e_abs_m
-    if spacing is None or e_abs is None or not math.isfinite(e_abs) or e_abs <= limit:
-        return None
-    return Violation(
-        check="spacing", segment=None, t=None, value=float(e_abs), limit=limit,
-        message=(
-            f"spacing: worst sweep-gap error e_abs = {e_abs:.6g} m breaks the limit "
-            f"{limit:.6g} m (method {spacing.method})"
-        ),
-    )  # fmt: skip
+__all__ = ["PlanChecks", "check_trajectory"]
 
 
 class PlanChecks:
