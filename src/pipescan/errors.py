@@ -126,6 +126,8 @@ class ConfigError(InputError):
     'table.key = -0.01: must be > 0 m'
     >>> str(ConfigError("table.vector", "must be > 0", value=-3, index=1))
     'table.vector[1] = -3: must be > 0'
+    >>> str(ConfigError("table.flag", "must be a number", value=True))
+    'table.flag = true: must be a number'
     >>> str(ConfigError("table.name", "unknown key (valid: key, vector)"))
     'table.name: unknown key (valid: key, vector)'
     """
@@ -139,7 +141,9 @@ class ConfigError(InputError):
         self.index = index
         where = key if index is None else f"{key}[{index}]"
         if value is not _NO_VALUE:
-            text = f"{where} = {short_repr(value)}: {message}"
+            # a bool as the config file spells it (``true``), everything else as Python does
+            shown = str(value).lower() if isinstance(value, bool) else short_repr(value)
+            text = f"{where} = {shown}: {message}"
         else:
             text = f"{where}: {message}" if where else message
         super().__init__(text)
