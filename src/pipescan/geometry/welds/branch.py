@@ -143,13 +143,16 @@ class BranchWeld(Weld):
         r1 = set_number(self, "r1", gt=0.0, unit="m")
         r2 = set_number(self, "r2", gt=0.0, unit="m")
         if r1 >= r2:
-            what = "an equal tee (r1 = r2) has a kinked centreline" if r1 == r2 else "r1 > r2"
+            why = (
+                "; an equal tee (r1 = r2) has a kinked centreline, which is not supported"
+                if r1 == r2
+                else ""
+            )
             raise ParameterError(
                 type(self).__name__,
                 "r1",
                 r1,
-                f"must be < r2 = {r2!r} m (branch pipe thinner than the run pipe): {what} and "
-                "is not supported",
+                f"must be < r2 = {r2!r} m (the branch pipe thinner than the run pipe){why}",
             )
         set_number(self, "z0k")
         set_number(self, "gamma")
