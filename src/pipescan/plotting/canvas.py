@@ -7,11 +7,13 @@ with pyplot), so the pictures can be made from a notebook or a GUI session.
 
 from __future__ import annotations
 
+import gc
 import io
 import os
 import struct
 import zlib
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal
 
@@ -32,6 +34,7 @@ __all__ = [
     "axes_columns",
     "encode_png",
     "new_figure",
+    "paused_gc",
     "save_figure",
 ]
 
@@ -40,6 +43,28 @@ DPI = 110
 #: zlib level of the PNG files: 1 encodes several times faster than Pillow's default 6, for
 #: files about 10 % larger (flat colours and lines compress well at any level).
 PNG_COMPRESS_LEVEL = 1
+
+
+@contextmanager
+def paused_gc() -> Iterator[None]:
+    """Hold Python's cyclic garbage collector while figures are built and drawn.
+
+    A figure is tens of thousands of small objects in reference cycles (artists, transforms,
+    callbacks); made one after another they trigger collections of every generation, and a
+    full collection walks every object of the process (about 0.1 s in a plan's process).
+    Held, the figures' garbage is collected at the end in one pass over the young objects
+    only, which is cheaper. If the collector was already off, it is left off and nothing is
+    collected. The collector is process-wide: other threads see it paused meanwhile.
+    """
+    if not gc.isenabled():
+        yield
+        return
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.enable()
+        gc.collect(0)
 
 
 def new_figure(

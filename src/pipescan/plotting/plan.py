@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from pipescan.errors import InputError
-from pipescan.plotting.canvas import new_figure, save_figure
+from pipescan.plotting.canvas import new_figure, paused_gc, save_figure
 from pipescan.plotting.joints import joints_figure
 from pipescan.plotting.kinds import KIND_COLOURS
 from pipescan.plotting.margins import margins_figure
@@ -66,6 +66,12 @@ def write_plan_figures(plan: Plan, out_dir: str | os.PathLike[str]) -> list[Path
     if out.exists() and not out.is_dir():
         raise InputError(f"pictures: {str(out)!r} exists and is not a directory")
     out.mkdir(parents=True, exist_ok=True)
+    with paused_gc():  # the figures' cycles are collected once, after the last one
+        return _write_all(plan, out)
+
+
+def _write_all(plan: Plan, out: Path) -> list[Path]:
+    """The pictures into the directory ``out``; no figure outlives the call."""
     written = [
         save_figure(scene_figure(plan), out / "scene.png"),
         save_figure(joints_figure(plan), out / "joints.png"),

@@ -5,11 +5,13 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import NDArray
 
 from pipescan.plotting.canvas import new_figure
 from pipescan.plotting.series import Layout, hline
 
 if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
     from pipescan.geometry.arclength import Spacing
@@ -31,6 +33,24 @@ def _closing_note(spacing: Spacing) -> str:
         "last foot back to the first" if spacing.full_turn else "last foot to the end of the span"
     )
     return f"\nclosing gap ({where}): {float(closing) * 1e3:.3f} mm, not a sweep spacing"
+
+
+def _bars(ax: Axes, heights: NDArray[np.float64], label: str) -> None:
+    """Bars 0.8 wide at ``k = 1, 2, ...`` from 0 to ``heights``, like ``Axes.bar``, as one
+    artist (``bar`` makes and draws one patch per gap)."""
+    from matplotlib.collections import PolyCollection
+
+    k = np.arange(1, heights.size + 1, dtype=float)
+    x0, x1 = k - 0.4, k + 0.4
+    zero = np.zeros_like(heights)
+    verts = np.stack(
+        [np.stack([x0, zero], -1), np.stack([x0, heights], -1),
+         np.stack([x1, heights], -1), np.stack([x1, zero], -1)], axis=1,
+    )  # fmt: skip
+    bars = PolyCollection(verts, facecolors="#1f77b4", edgecolors="none", linewidths=0,
+                          label=label)  # fmt: skip
+    bars.sticky_edges.y.append(0.0)  # as bar's: no margin below a baseline at the data's edge
+    ax.add_collection(bars)
 
 
 def spacing_figure(plan: Plan) -> Figure | None:
@@ -56,9 +76,8 @@ def spacing_figure(plan: Plan) -> Figure | None:
     fig = new_figure(figsize=(11, 5))
     ax = fig.subplots()
     fig.subplots_adjust(**vars(SPACING_LAYOUT))
-    k = np.arange(1, gaps.size + 1)
     label = "true gap \u2212 d, between sweeps k\u22121 and k"
-    ax.bar(k, err_mm, color="#1f77b4", width=0.8, label=label)
+    _bars(ax, err_mm, label)
     hline(ax, 0.0, color="k", lw=0.8, ls="-")
     ax.set_title(
         f"Achieved sweep spacing: d = {d * 1e3:.3f} mm, method = {spacing.method.value}, "
