@@ -19,6 +19,7 @@ from pipescan.plotting.series import (
     limit_lines,
     move_spans,
     shade_moves,
+    time_axis,
 )
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -81,7 +82,7 @@ def joints_figure(plan: Plan) -> Figure:
     lim = plan.manipulator.limits
     t = np.asarray(traj.t)
     fig = new_figure(figsize=(15, 10))
-    axes = fig.subplots(4, 3, sharex=True)
+    axes = fig.subplots(4, 3)
     fig.subplots_adjust(**vars(JOINTS_LAYOUT))
     fig.suptitle("Joint positions, speeds and accelerations against time", fontsize=13)
     # every plot is as wide: each quantity's four joints are decimated in one batch, then
@@ -110,6 +111,7 @@ def joints_figure(plan: Plan) -> Figure:
             if j == 0:  # at y = 1: nothing of the axes stands above it to make room for
                 ax.set_title(_TITLES[c].capitalize(), fontsize=11, y=1.0)
     for c in range(3):
+        time_axis(axes[:, c], float(t[0]), float(t[-1]))
         axes[3, c].set_xlabel("time t [s]")
     _legend(fig)
     return fig

@@ -17,6 +17,7 @@ from pipescan.plotting.series import (
     move_spans,
     plot_series,
     shade_moves,
+    time_axis,
 )
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -88,7 +89,7 @@ def margins_figure(plan: Plan) -> Figure:
     d3, rho = (np.asarray(a) for a in joint_margins(design, np.asarray(traj.q)))
     x = np.asarray(traj.x)
     fig = new_figure(figsize=(15, 10))
-    axes = fig.subplots(4, 1, sharex=True)
+    axes = fig.subplots(4, 1)
     fig.subplots_adjust(**vars(MARGINS_LAYOUT))
     fig.suptitle("Singularity margins and probe tilt along the trajectory", fontsize=13)
     spans = move_spans(traj)
@@ -110,5 +111,6 @@ def margins_figure(plan: Plan) -> Figure:
     plot_series(axes[3], t, tilt, color="#2ca02c", lw=1.1, label=label3)
     _threshold(axes[3], "tilt_limit_deg", checks.tilt_limit_deg, "deg")
     _finish(axes[3], "probe tilt [deg]")
+    time_axis(axes, float(t[0]), float(t[-1]))
     axes[3].set_xlabel("time t [s]")
     return fig

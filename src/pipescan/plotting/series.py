@@ -33,6 +33,7 @@ __all__ = [
     "move_spans",
     "plot_series",
     "shade_moves",
+    "time_axis",
 ]
 
 #: Colour of limit and threshold lines.
@@ -78,6 +79,49 @@ def in_view_ticks(ax: Axes) -> None:
     """Give both axes of ``ax`` the default ticks, only those inside the view."""
     ax.xaxis.set_major_locator(_in_view_locator()())
     ax.yaxis.set_major_locator(_in_view_locator()())
+
+
+def time_axis(
+    axes: Sequence[Axes], t0: float, t1: float, *, grid_alpha: float = 0.3
+) -> None:
+    """One time range ``t0..t1`` [s] (with matplotlib's margins) on a column of axes, the
+    last one at the bottom, as ``sharex`` gives it, with fewer artists.
+
+    The bottom axes has the time ticks and their labels (those inside the view). The others
+    draw the same ticks without labels, as a grid the way ``Axes.grid`` draws it, and tick
+    marks the way the axis draws them, each as one artist instead of a tick object (two
+    lines, a grid line and two texts) per tick and axes.
+    """
+    from matplotlib import rcParams
+    from matplotlib.collections import LineCollection
+    from matplotlib.lines import Line2D
+    from matplotlib.markers import TICKDOWN, TICKUP, MarkerStyle
+    from matplotlib.ticker import NullLocator
+
+    margin = float(rcParams["axes.xmargin"]) * (t1 - t0)
+    bottom = axes[-1]
+    for ax in axes:
+        ax.set_xlim(t0 - margin, t1 + margin)
+    bottom.xaxis.set_major_locator(_in_view_locator()())
+    locs = np.asarray(bottom.xaxis.get_majorticklocs(), dtype=float)
+    colour = rcParams["xtick.color"]
+    mark = MarkerStyle(TICKUP if rcParams["xtick.direction"] == "in" else TICKDOWN)
+    for ax in axes[:-1]:
+        ax.xaxis.set_major_locator(NullLocator())
+        grid = LineCollection(
+            [[(x, 0.0), (x, 1.0)] for x in locs], colors=rcParams["grid.color"],
+            linewidths=rcParams["grid.linewidth"], linestyles=rcParams["grid.linestyle"],
+            alpha=grid_alpha, transform=ax.get_xaxis_transform(), zorder=ax.xaxis.get_zorder(),
+        )  # fmt: skip
+        ax.add_collection(grid, autolim=False)
+        marks = Line2D(
+            locs, np.zeros_like(locs), linestyle="none", marker=mark,
+            color=colour, markeredgecolor=colour, markersize=rcParams["xtick.major.size"],
+            markeredgewidth=rcParams["xtick.major.width"], transform=ax.get_xaxis_transform(),
+            zorder=ax.xaxis.get_zorder(),
+        )  # fmt: skip
+        ax.add_artist(marks)
+        marks.set_clip_on(False)
 
 
 def plot_series(

@@ -47,7 +47,7 @@ def _bars(ax: Axes, heights: NDArray[np.float64], label: str) -> None:
         [np.stack([x0, zero], -1), np.stack([x0, heights], -1),
          np.stack([x1, heights], -1), np.stack([x1, zero], -1)], axis=1,
     )  # fmt: skip
-    bars = PolyCollection(verts, facecolors="#1f77b4", edgecolors="none", linewidths=0,
+    bars = PolyCollection(list(verts), facecolors="#1f77b4", edgecolors="none", linewidths=0,
                           label=label)  # fmt: skip
     bars.sticky_edges.y.append(0.0)  # as bar's: no margin below a baseline at the data's edge
     ax.add_collection(bars)
