@@ -292,8 +292,10 @@ def scene_figure(plan: Plan, *, poses: int = SCENE_POSES) -> Figure:
     # both panels draw the path through the same samples, well under a pixel of the close-up
     samples = path_samples(traj, float(np.max(extent.scan_hi - extent.scan_lo)) * _PATH_STEP)
     left = fig.add_subplot(1, 2, 1, projection="3d", computed_zorder=False)
-    _overview(left, plan, meshes, extent, samples, poses)
     right = fig.add_subplot(1, 2, 2, projection="3d", computed_zorder=False)
+    for ax in (left, right):  # each panel sets its limits once, after drawing
+        ax.set_autoscale_on(False)
+    _overview(left, plan, meshes, extent, samples, poses)
     _closeup(right, plan, meshes, extent, samples)
     fig.subplots_adjust(left=0.0, right=0.98, bottom=0.15, top=0.92, wspace=0.02)
     return fig

@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 from pipescan.io.urdf import link_points
 from pipescan.planning.segments import SegmentKind
 from pipescan.plotting.kinds import KIND_COLOURS, SCAN_KINDS, segment_runs
+from pipescan.plotting.ticks import in_view_locator
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.artist import Artist
@@ -254,15 +255,14 @@ def set_equal_3d(
 
 
 def label_3d(ax: Axes3D, *, ticks: int = 6, labelpad: float = 6, pad: float = 4) -> None:
-    """Axis labels in metres and at most ``ticks`` ticks per axis."""
-    from matplotlib.ticker import MaxNLocator
-
+    """Axis labels in metres and at most ``ticks`` ticks per axis (``MaxNLocator``'s, only
+    those inside the view: see :func:`~pipescan.plotting.ticks.in_view_locator`)."""
     ax.set_xlabel("X [m]", labelpad=labelpad)
     ax.set_ylabel("Y [m]", labelpad=labelpad)
     ax.set_zlabel("Z [m]", labelpad=labelpad)
     ax.tick_params(labelsize=7, pad=pad)
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-        axis.set_major_locator(MaxNLocator(ticks))
+        axis.set_major_locator(in_view_locator(ticks))
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -15,11 +14,11 @@ from pipescan.planning.segments import SegmentKind
 from pipescan.plotting.canvas import axes_columns
 from pipescan.plotting.decimate import decimate_series
 from pipescan.plotting.kinds import KIND_COLOURS, segment_runs
+from pipescan.plotting.ticks import in_view_locator
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.lines import Line2D
-    from matplotlib.ticker import Locator
 
     from pipescan.planning.trajectory import Trajectory
 
@@ -56,29 +55,10 @@ class Layout:
     hspace: float = 0.2
 
 
-@functools.cache
-def _in_view_locator() -> type[Locator]:
-    from matplotlib.ticker import AutoLocator
-
-    class InViewLocator(AutoLocator):
-        """matplotlib's default tick locator, without the ticks it places beyond the view
-        (which an axis makes as artists and then does not draw)."""
-
-        def __call__(self) -> Sequence[float]:
-            locs = np.asarray(super().__call__(), dtype=float)
-            if self.axis is None:
-                return locs.tolist()
-            lo, hi = sorted(self.axis.get_view_interval())
-            tol = 1e-9 * max(hi - lo, 1e-300)
-            return locs[(locs >= lo - tol) & (locs <= hi + tol)].tolist()
-
-    return InViewLocator
-
-
 def in_view_ticks(ax: Axes) -> None:
     """Give both axes of ``ax`` the default ticks, only those inside the view."""
-    ax.xaxis.set_major_locator(_in_view_locator()())
-    ax.yaxis.set_major_locator(_in_view_locator()())
+    ax.xaxis.set_major_locator(in_view_locator())
+    ax.yaxis.set_major_locator(in_view_locator())
 
 
 def time_axis(
@@ -102,7 +82,7 @@ def time_axis(
     bottom = axes[-1]
     for ax in axes:
         ax.set_xlim(t0 - margin, t1 + margin)
-    bottom.xaxis.set_major_locator(_in_view_locator()())
+    bottom.xaxis.set_major_locator(in_view_locator())
     locs = np.asarray(bottom.xaxis.get_majorticklocs(), dtype=float)
     colour = rcParams["xtick.color"]
     mark = MarkerStyle(TICKUP if rcParams["xtick.direction"] == "in" else TICKDOWN)
