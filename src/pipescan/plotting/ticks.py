@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 
 if TYPE_CHECKING:  # pragma: no cover
-    from matplotlib.ticker import Locator
+    from matplotlib.ticker import Locator, MaxNLocator
 
 __all__ = ["in_view_locator"]
 
@@ -25,7 +25,7 @@ _AUTO_STEPS = (1.0, 2.0, 2.5, 5.0, 10.0)
 
 
 @functools.cache
-def _in_view_class() -> type[Locator]:
+def _in_view_class() -> type[MaxNLocator]:
     from matplotlib.ticker import MaxNLocator
 
     class InViewLocator(MaxNLocator):
