@@ -152,8 +152,13 @@ def encode_png(
             f"{pixels.dtype} of shape {pixels.shape}"
         )
     height, width, _ = pixels.shape
-    rows = np.zeros((height, 3 * width + 1), dtype=np.uint8)  # filter byte 0: none
-    rows[:, 1:] = pixels.reshape(height, -1)
+    rows = np.empty((height, 3 * width + 1), dtype=np.uint8)
+    rows[:, 0] = 0  # filter byte 0: none
+    body = rows[:, 1:].reshape(height, width, 3)  # a view: the pixels are copied once
+    if np.shares_memory(body, rows):
+        body[...] = pixels
+    else:  # pragma: no cover - numpy makes the reshape above a view
+        rows[:, 1:] = pixels.reshape(height, -1)
     per_metre = round(dpi / 0.0254)
     parts = [
         b"\x89PNG\r\n\x1a\n",
@@ -162,6 +167,6 @@ def encode_png(
     ]
     for key, value in (text or {}).items():
         parts.append(_chunk(b"tEXt", key.encode("latin-1") + b"\0" + value.encode("latin-1")))
-    parts.append(_chunk(b"IDAT", zlib.compress(rows.tobytes(), PNG_COMPRESS_LEVEL)))
+    parts.append(_chunk(b"IDAT", zlib.compress(rows.data, PNG_COMPRESS_LEVEL)))
     parts.append(_chunk(b"IEND", b""))
     return b"".join(parts)
