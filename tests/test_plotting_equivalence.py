@@ -1,14 +1,13 @@
 """The pictures' cheaper drawing paths draw the same pixels as matplotlib's own ones.
 
-Each shortcut (one time range per column without ``sharex``, bars as one collection, the
-close-up surface without the cells clipping hides, in-view tick locators) is rendered beside
-the matplotlib construction it replaces, and the two images must be equal pixel for pixel.
+Each shortcut (one time range per column without ``sharex``, bars as one collection, in-view
+tick locators) is rendered beside the matplotlib construction it replaces, and the two
+images must be equal pixel for pixel.
 """
 
 from __future__ import annotations
 
 import gc
-import math
 import weakref
 
 import numpy as np
@@ -66,32 +65,6 @@ def test_bars_draw_what_axes_bar_draws(heights):
         ax.legend()
         figs.append(fig)
     assert figs[0].axes[0].get_ylim() == figs[1].axes[0].get_ylim()  # 0 sticks when all > 0
-    np.testing.assert_array_equal(_pixels(figs[1]), _pixels(figs[0]))
-
-
-def test_clipped_surface_draws_what_plot_surface_draws():
-    from pipescan.plotting.scene import _clipped_surface
-
-    a, z = np.meshgrid(np.linspace(0, 2 * math.pi, 41), np.linspace(-0.5, 0.5, 23), indexing="ij")
-    grid = np.stack([0.3 * np.cos(a), 0.3 * np.sin(a), z], axis=-1)
-    lo, hi = np.array([-0.1, -0.35, -0.2]), np.array([0.35, 0.2, 0.3])
-    figs = []
-    for cheap in (False, True):
-        fig = new_figure(figsize=(4, 4))
-        ax = fig.add_subplot(projection="3d", computed_zorder=False)
-        if cheap:
-            _clipped_surface(ax, grid, "#b0b8c8", lo, hi)
-        else:
-            ax.plot_surface(
-                *np.moveaxis(grid, -1, 0), color="#b0b8c8", alpha=0.22, linewidth=0.2,
-                edgecolor=(0.45, 0.5, 0.6, 0.05), rcount=41, ccount=23, shade=False,
-                axlim_clip=True,
-            )  # fmt: skip
-        ax.set_xlim(lo[0], hi[0])
-        ax.set_ylim(lo[1], hi[1])
-        ax.set_zlim(lo[2], hi[2])
-        figs.append(fig)
-    assert len(figs[1].axes[0].collections[0].get_paths()) < 40 * 22  # cells were left out
     np.testing.assert_array_equal(_pixels(figs[1]), _pixels(figs[0]))
 
 

@@ -200,36 +200,6 @@ def _overview(
     ax.legend(loc="upper center", fontsize=8, framealpha=0.9, ncol=3, bbox_to_anchor=(0.5, -0.02))
 
 
-def _clipped_surface(
-    ax: Axes3D,
-    grid: NDArray[np.float64],
-    colour: str,
-    lo: NDArray[np.float64],
-    hi: NDArray[np.float64],
-) -> None:
-    """The surface of the points ``grid`` (m, n, 3), one facet per cell, hidden outside the
-    axes' limits ``lo..hi`` (3,) [m].
-
-    What ``plot_surface(..., rcount=m, ccount=n, axlim_clip=True)`` draws, without the cells
-    whose four corners all lie outside ``lo..hi`` (clipping draws nothing of them): about
-    two thirds of the close-up's cells, each one a path projected on every draw.
-    """
-    from matplotlib.colors import to_rgba
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-
-    # corners in plot_surface's order: (i, j), (i, j + 1), (i + 1, j + 1), (i + 1, j)
-    cells = np.stack([grid[:-1, :-1], grid[:-1, 1:], grid[1:, 1:], grid[1:, :-1]], axis=2)
-    outside = np.any((cells < lo) | (cells > hi), axis=-1).all(axis=-1)
-    faces = cells[~outside]  # (k, 4, 3), row by row as plot_surface makes them
-    if faces.shape[0] == 0:
-        return
-    surface = Poly3DCollection(
-        faces, facecolors=np.array(to_rgba(colour)), shade=False, axlim_clip=True, alpha=0.22,
-        linewidth=0.2, edgecolor=(0.45, 0.5, 0.6, 0.05),
-    )  # fmt: skip
-    ax.add_collection3d(surface, autolim=False)
-
-
 def _closeup(
     ax: Axes3D,
     plan: Plan,
@@ -245,8 +215,11 @@ def _closeup(
     half = np.maximum(half, 0.55 * max(float(half.max()), 0.01)) * 1.15
     box_lo, box_hi = 0.5 * (lo + hi) - half, 0.5 * (lo + hi) + half
     for i, (_, mx, my, mz) in enumerate(_closeup_meshes(meshes, box_lo, box_hi)):
-        _clipped_surface(ax, np.stack([mx, my, mz], -1), PIPE_COLOURS[i % len(PIPE_COLOURS)],
-                         box_lo, box_hi)  # fmt: skip
+        ax.plot_surface(
+            mx, my, mz, color=PIPE_COLOURS[i % len(PIPE_COLOURS)], alpha=0.22, linewidth=0.2,
+            edgecolor=(0.45, 0.5, 0.6, 0.05), rcount=mx.shape[0], ccount=mx.shape[1],
+            shade=False, axlim_clip=True,
+        )  # fmt: skip
     curve = plan.weld.centreline
     u0, u1 = curve.interval
     cl = np.asarray(curve.point(np.linspace(u0, u1, 2000)))
