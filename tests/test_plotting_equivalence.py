@@ -29,9 +29,11 @@ def _series(rows: int) -> tuple[np.ndarray, list[np.ndarray]]:
     return t, [np.sin(t / (7.0 + 5 * r)) * 10.0 ** (r - 1) for r in range(rows)]
 
 
-@pytest.mark.parametrize("rows", [2, 4])
-def test_time_axis_draws_what_sharex_draws(rows):
+@pytest.mark.parametrize(("rows", "single"), [(2, False), (4, False), (2, True)])
+def test_time_axis_draws_what_sharex_draws(rows, single):
     t, ys = _series(rows)
+    if single:  # one instant: autoscaling widens the empty range
+        t, ys = t[:1], [y[:1] for y in ys]
     shared = new_figure(figsize=(6, 5))
     axes_a = shared.subplots(rows, 1, sharex=True)
     own = new_figure(figsize=(6, 5))
@@ -48,7 +50,7 @@ def test_time_axis_draws_what_sharex_draws(rows):
         assert a.get_xlim() == b.get_xlim()
     # the upper plots make no tick objects for their time ticks
     assert all(len(ax.xaxis.get_majorticklocs()) == 0 for ax in axes_b[:-1])
-    assert len(axes_b[-1].xaxis.get_majorticklocs()) >= 5
+    assert len(axes_b[-1].xaxis.get_majorticklocs()) >= 3
 
 
 @pytest.mark.parametrize("heights", [[0.3, -1.2, 2.5, 0.01, -0.4], [1.0, 2.0, 0.5, 3.0]])

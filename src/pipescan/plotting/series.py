@@ -64,13 +64,23 @@ def in_view_ticks(ax: Axes) -> None:
 def time_axis(
     axes: Sequence[Axes], t0: float, t1: float, *, grid_alpha: float = 0.3
 ) -> None:
-    """One time range ``t0..t1`` [s] (with matplotlib's margins) on a column of axes, the
-    last one at the bottom, as ``sharex`` gives it, with fewer artists.
+    """One time range on a column of axes, as ``sharex`` gives it, with fewer artists.
 
-    The bottom axes has the time ticks and their labels (those inside the view). The others
-    draw the same ticks without labels, as a grid the way ``Axes.grid`` draws it, and tick
-    marks the way the axis draws them, each as one artist instead of a tick object (two
-    lines, a grid line and two texts) per tick and axes.
+    The range is what autoscaling gives data from ``t0`` to ``t1``: widened if empty, then
+    by the ``axes.xmargin`` margins. The bottom axes has the time ticks and their labels
+    (those inside the view). The others draw the same ticks without labels: their grid lines
+    as ``Axes.grid`` draws them and their tick marks as the axis draws them, each set as one
+    artist, instead of a tick object (two lines, a grid line and two texts) per tick and
+    axes. For axes with a grid (``Axes.grid``), once they have their final position.
+
+    Parameters
+    ----------
+    axes : sequence of Axes
+        The plots of one column, top to bottom.
+    t0, t1 : float
+        First and last time of the data [s].
+    grid_alpha : float
+        Opacity of the grid lines, as given to ``Axes.grid``.
     """
     from matplotlib import rcParams
     from matplotlib.collections import LineCollection
@@ -78,11 +88,13 @@ def time_axis(
     from matplotlib.markers import TICKDOWN, TICKUP, MarkerStyle
     from matplotlib.ticker import NullLocator
 
-    margin = float(rcParams["axes.xmargin"]) * (t1 - t0)
     bottom = axes[-1]
+    locator = in_view_locator()
+    bottom.xaxis.set_major_locator(locator)
+    lo, hi = locator.nonsingular(t0, t1)  # as autoscaling does, then the margins
+    margin = float(rcParams["axes.xmargin"]) * (hi - lo)
     for ax in axes:
-        ax.set_xlim(t0 - margin, t1 + margin)
-    bottom.xaxis.set_major_locator(in_view_locator())
+        ax.set_xlim(lo - margin, hi + margin)
     locs = np.asarray(bottom.xaxis.get_majorticklocs(), dtype=float)
     colour = rcParams["xtick.color"]
     mark = MarkerStyle(TICKUP if rcParams["xtick.direction"] == "in" else TICKDOWN)
