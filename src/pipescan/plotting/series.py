@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -15,11 +14,11 @@ from pipescan.planning.segments import SegmentKind
 from pipescan.plotting.canvas import axes_columns
 from pipescan.plotting.decimate import decimate_series
 from pipescan.plotting.kinds import KIND_COLOURS, segment_runs
+from pipescan.plotting.ticks import in_view_locator
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.lines import Line2D
-    from matplotlib.ticker import Locator
 
     from pipescan.planning.trajectory import Trajectory
 
@@ -33,6 +32,7 @@ __all__ = [
     "move_spans",
     "plot_series",
     "shade_moves",
+    "time_axis",
 ]
 
 #: Colour of limit and threshold lines.
@@ -55,29 +55,65 @@ class Layout:
     hspace: float = 0.2
 
 
-@functools.cache
-def _in_view_locator() -> type[Locator]:
-    from matplotlib.ticker import AutoLocator
-
-    class InViewLocator(AutoLocator):
-        """matplotlib's default tick locator, without the ticks it places beyond the view
-        (which an axis makes as artists and then does not draw)."""
-
-        def __call__(self) -> Sequence[float]:
-            locs = np.asarray(super().__call__(), dtype=float)
-            if self.axis is None:
-                return locs.tolist()
-            lo, hi = sorted(self.axis.get_view_interval())
-            tol = 1e-9 * max(hi - lo, 1e-300)
-            return locs[(locs >= lo - tol) & (locs <= hi + tol)].tolist()
-
-    return InViewLocator
-
-
 def in_view_ticks(ax: Axes) -> None:
     """Give both axes of ``ax`` the default ticks, only those inside the view."""
-    ax.xaxis.set_major_locator(_in_view_locator()())
-    ax.yaxis.set_major_locator(_in_view_locator()())
+    ax.xaxis.set_major_locator(in_view_locator())
+    ax.yaxis.set_major_locator(in_view_locator())
+
+
+def time_axis(
+    axes: Sequence[Axes], t0: float, t1: float, *, grid_alpha: float = 0.3
+) -> None:
+    """One time range on a column of axes, as ``sharex`` gives it, with fewer artists.
+
+    The range is what autoscaling gives data from ``t0`` to ``t1``: widened if empty, then
+    by the ``axes.xmargin`` margins. The bottom axes has the time ticks and their labels
+    (those inside the view). The others draw the same ticks without labels: their grid lines
+    as ``Axes.grid`` draws them and their tick marks as the axis draws them, each set as one
+    artist, instead of a tick object (two lines, a grid line and two texts) per tick and
+    axes. For axes with a grid (``Axes.grid``), once they have their final position.
+
+    Parameters
+    ----------
+    axes : sequence of Axes
+        The plots of one column, top to bottom.
+    t0, t1 : float
+        First and last time of the data [s].
+    grid_alpha : float
+        Opacity of the grid lines, as given to ``Axes.grid``.
+    """
+    from matplotlib import rcParams
+    from matplotlib.collections import LineCollection
+    from matplotlib.lines import Line2D
+    from matplotlib.markers import TICKDOWN, TICKUP, MarkerStyle
+    from matplotlib.ticker import NullLocator
+
+    bottom = axes[-1]
+    locator = in_view_locator()
+    bottom.xaxis.set_major_locator(locator)
+    lo, hi = locator.nonsingular(t0, t1)  # as autoscaling does, then the margins
+    margin = float(rcParams["axes.xmargin"]) * (hi - lo)
+    for ax in axes:
+        ax.set_xlim(lo - margin, hi + margin)
+    locs = np.asarray(bottom.xaxis.get_majorticklocs(), dtype=float)
+    colour = rcParams["xtick.color"]
+    mark = MarkerStyle(TICKUP if rcParams["xtick.direction"] == "in" else TICKDOWN)
+    for ax in axes[:-1]:
+        ax.xaxis.set_major_locator(NullLocator())
+        grid = LineCollection(
+            [[(x, 0.0), (x, 1.0)] for x in locs], colors=rcParams["grid.color"],
+            linewidths=rcParams["grid.linewidth"], linestyles=rcParams["grid.linestyle"],
+            alpha=grid_alpha, transform=ax.get_xaxis_transform(), zorder=ax.xaxis.get_zorder(),
+        )  # fmt: skip
+        ax.add_collection(grid, autolim=False)
+        marks = Line2D(
+            locs, np.zeros_like(locs), linestyle="none", marker=mark,
+            color=colour, markeredgecolor=colour, markersize=rcParams["xtick.major.size"],
+            markeredgewidth=rcParams["xtick.major.width"], transform=ax.get_xaxis_transform(),
+            zorder=ax.xaxis.get_zorder(),
+        )  # fmt: skip
+        ax.add_artist(marks)
+        marks.set_clip_on(False)
 
 
 def plot_series(
