@@ -15,7 +15,7 @@ from PIL import Image
 
 from pipescan.errors import InputError
 from pipescan.io.config import config_from_dict
-from pipescan.io.urdf import link_points
+from pipescan.kinematics.chain import link_points
 from pipescan.planning.planner import plan_scan
 from pipescan.plotting.animation import frame_samples, write_animation
 from pipescan.plotting.plan import (
@@ -175,6 +175,19 @@ def test_margin_thresholds_are_drawn(meander_plan):
         assert _has_limit(ax, value)
     assert _has_limit(fig.axes[3], checks.tilt_limit_deg)
     plt.close(fig)
+
+
+def test_the_gif_plays_at_the_rate_its_title_counts_with(meander_plan, tmp_path):
+    """A GIF stores whole hundredths of a second: 15 frames a second is a 7/100 s delay, and the
+    frames are taken (and the speed-up named) at the 100/7 per second the GIF plays at."""
+    from pipescan.plotting.animation import gif_delay
+
+    assert gif_delay(15) == (7, 100 / 7) and gif_delay(4) == (25, 4.0)
+    assert gif_delay(1000)[0] == 2  # the shortest delay viewers honour
+    path = write_animation(meander_plan, tmp_path / "scan.gif", fps=15, seconds=1.0)
+    with Image.open(path) as im:
+        assert im.info["duration"] == 70
+        assert im.n_frames == round(1.0 * 100 / 7) + 1
 
 
 def test_animation_frames_and_size(meander_plan, tmp_path):

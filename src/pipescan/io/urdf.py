@@ -16,8 +16,8 @@ written as given by the caller (0 by default, meaning "not modelled"). Links hav
 geometry (boxes and cylinders) so the model shows in RViz; there are no inertials or collision
 shapes.
 
-:func:`chain_transforms` and :func:`link_points` now live in :mod:`pipescan.kinematics.chain`;
-they are re-exported here for the callers that import them from this module.
+The joint chain itself (:func:`~pipescan.kinematics.chain.chain_transforms`, the frames, and
+:func:`~pipescan.kinematics.chain.link_points`) is the kinematics layer's.
 
 References
 ----------
@@ -36,7 +36,6 @@ import numpy as np
 
 from pipescan.errors import InputError
 from pipescan.io.export import atomic_write_text
-from pipescan.kinematics.chain import chain_transforms, link_points
 from pipescan.kinematics.design import JOINT_NAMES, Design, JointLimits
 from pipescan.kinematics.manipulator import Manipulator
 from pipescan.validation import check_number
@@ -44,8 +43,6 @@ from pipescan.validation import check_number
 __all__ = [
     "JOINT_NAMES",
     "TRANSDUCER_FRAME",
-    "chain_transforms",
-    "link_points",
     "urdf_from_design",
     "write_urdf",
 ]

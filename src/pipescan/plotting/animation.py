@@ -1,9 +1,10 @@
 """An animated GIF of the manipulator following a plan's trajectory over the pipes.
 
 The trajectory is subsampled to a length and frame rate a person watches (by default 20 s at
-15 frames per second, or the plan's real duration when it is shorter); the title shows the
-elapsed plan time. The arm is drawn from :func:`pipescan.io.urdf.link_points`, the same chain as
-the URDF and the 3D scene, with the scene's drawing functions. matplotlib (an Agg canvas,
+15 frames per second -- 100/7 per second, the nearest rate a GIF stores --, or the plan's real
+duration when it is shorter); the title shows the elapsed plan time and the speed-up the GIF
+plays at. The arm is drawn from :func:`pipescan.kinematics.chain.link_points`, the same chain
+as the URDF and the 3D scene, with the scene's drawing functions. matplotlib (an Agg canvas,
 outside pyplot) and Pillow are imported only inside the function; the GIF is written to a
 temporary file and renamed into place.
 """
@@ -20,7 +21,7 @@ from numpy.typing import NDArray
 
 from pipescan.errors import InputError
 from pipescan.io.export import atomic_writer
-from pipescan.io.urdf import link_points
+from pipescan.kinematics.chain import link_points
 from pipescan.plotting.canvas import new_figure
 from pipescan.plotting.kinds import KIND_COLOURS
 from pipescan.plotting.scene3d import (
@@ -44,7 +45,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from pipescan.planning.planner import Plan
 
-__all__ = ["frame_samples", "write_animation"]
+__all__ = ["frame_samples", "gif_delay", "write_animation"]
 
 _MAX_FRAMES = 1200
 #: The path and the trail are drawn through points this fraction of the view's size apart.
@@ -83,13 +84,25 @@ class _PaletteFrames:
             self._palette = src.quantize(colors=256, method=Image.Quantize.MEDIANCUT)
         self.frames.append(frame.quantize(palette=self._palette, dither=Image.Dither.NONE))
 
-    def write(self, path: Path, fps: float) -> None:
-        """Write the frames as a looping GIF to ``path`` atomically."""
+    def write(self, path: Path, delay_cs: int) -> None:
+        """Write the frames as a looping GIF to ``path`` atomically, ``delay_cs`` hundredths
+        of a second each (the unit a GIF stores)."""
         with atomic_writer(path, "wb") as fh:
             self.frames[0].save(
                 fh, format="GIF", save_all=True, append_images=self.frames[1:],
-                duration=int(1000 / fps), loop=0,
+                duration=10 * delay_cs, loop=0,
             )  # fmt: skip
+
+
+def gif_delay(fps: float) -> tuple[int, float]:
+    """The frame delay a GIF can store for ``fps`` [1/s]: whole hundredths of a second (at
+    least 2, the shortest delay viewers honour), and the frame rate it plays at.
+
+    >>> gif_delay(15)
+    (7, 14.285714285714286)
+    """
+    delay = max(2, round(100.0 / fps))
+    return delay, 100.0 / delay
 
 
 def frame_samples(t: NDArray[np.float64], *, fps: float, seconds: float) -> NDArray[np.intp]:
@@ -244,7 +257,7 @@ def write_animation(
     target = Path(path)
     if not target.parent.is_dir():
         raise InputError(f"animation: directory {str(target.parent)!r} does not exist")
-    fps = _check_positive("fps", fps)
+    delay_cs, fps = gif_delay(_check_positive("fps", fps))  # the rate the GIF really plays at
     traj = plan.trajectory
     t = np.asarray(traj.t)
     frames = frame_samples(t, fps=fps, seconds=seconds)
@@ -256,5 +269,5 @@ def write_animation(
     ax, kept = _still_scene(fig, plan, arms)  # the trail: through ``kept`` up to the sample
     speed_note = "real time" if speedup <= 1.0 + 1e-9 else f"{speedup:.1f}x real time"
     gif = _blit_frames(fig, ax, plan, frames, arms, kept, speed_note)
-    gif.write(target, fps)
+    gif.write(target, delay_cs)
     return target

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from pipescan.io.urdf import link_points
+from pipescan.kinematics.chain import link_points
 from pipescan.plotting.canvas import new_figure
 from pipescan.plotting.kinds import SCAN_KINDS, scan_mask
 from pipescan.plotting.scene3d import (

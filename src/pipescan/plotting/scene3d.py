@@ -1,8 +1,8 @@
 """3D drawing primitives shared by the scene picture and the animation.
 
 Pipes, weld centreline, transducer path by segment kind, the manipulator (from
-:func:`pipescan.io.urdf.link_points`, the chain the URDF export uses, whose end is the forward
-model's transducer point), the clamp ring, equal-aspect limits and the camera azimuth.
+:func:`pipescan.kinematics.chain.link_points`, the chain the URDF export uses, whose end is the
+forward model's transducer point), the clamp ring, equal-aspect limits and the camera azimuth.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from pipescan.io.urdf import link_points
+from pipescan.kinematics.chain import link_points
 from pipescan.planning.segments import SegmentKind
 from pipescan.plotting.kinds import KIND_COLOURS, SCAN_KINDS, segment_runs
 from pipescan.plotting.ticks import in_view_locator
