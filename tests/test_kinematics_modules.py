@@ -32,7 +32,9 @@ def test_the_shared_facts_are_one_object_wherever_they_are_imported():
     assert facade.DEFAULT_HOME is DEFAULT_HOME and pipescan.DEFAULT_HOME is DEFAULT_HOME
     assert facade.JOINT_NAMES is JOINT_NAMES and urdf.JOINT_NAMES is JOINT_NAMES
     assert singularity_rho is rho
-    assert urdf.link_points is link_points and urdf.chain_transforms is chain_transforms
+    # the joint chain has one home, the kinematics layer; the URDF writer only uses it
+    assert link_points.__module__ == chain_transforms.__module__ == "pipescan.kinematics.chain"
+    assert not hasattr(urdf, "link_points") and not hasattr(urdf, "chain_transforms")
 
 
 def test_the_joint_names_are_written_once_in_the_package():
