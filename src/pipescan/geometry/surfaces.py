@@ -140,18 +140,9 @@ class CylinderSurface(Surface):
     def inward_normal_derivatives(
         self, points: ArrayLike, d1: ArrayLike, d2: ArrayLike
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """Inward normal ``n`` along a curve and its derivatives ``n'``, ``n''``.
-
-        Parameters
-        ----------
-        points, d1, d2 : array_like, shape (..., 3)
-            Curve points ``Phi(u)`` [m] and their derivatives ``Phi'(u)``, ``Phi''(u)``.
-
-        Returns
-        -------
-        n, dn, ddn : ndarray, shape (..., 3)
-            ``n(Phi(u))`` and its first and second derivatives in ``u`` (analytic).
-        """
+        """As :meth:`Surface.inward_normal_derivatives`, analytic: the normal is the unit vector
+        of the point's offset from the axis, differentiated with the axial parts of ``d1``,
+        ``d2`` removed."""
         a = self.axis
         m1 = np.asarray(d1, dtype=float)
         m2 = np.asarray(d2, dtype=float)
@@ -198,21 +189,9 @@ class TorusSurface(Surface):
     def inward_normal_derivatives(
         self, points: ArrayLike, d1: ArrayLike, d2: ArrayLike
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """Inward normal ``n`` along a curve and its derivatives ``n'``, ``n''``.
-
-        The outward normal is the direction of ``q - R_b w_hat`` (``q`` the point relative to
-        the bend centre, ``w_hat`` the unit projection of ``q`` onto the bend plane).
-
-        Parameters
-        ----------
-        points, d1, d2 : array_like, shape (..., 3)
-            Curve points ``Phi(u)`` [m] and their derivatives ``Phi'(u)``, ``Phi''(u)``.
-
-        Returns
-        -------
-        n, dn, ddn : ndarray, shape (..., 3)
-            ``n(Phi(u))`` and its first and second derivatives in ``u`` (analytic).
-        """
+        """As :meth:`Surface.inward_normal_derivatives`, analytic: the outward normal is the
+        direction of ``q - R_b w_hat`` (``q`` the point relative to the bend centre, ``w_hat``
+        the unit projection of ``q`` onto the bend plane)."""
         t = self.torus
         e3 = t.e3
         q = np.asarray(points, dtype=float) - t.centre
