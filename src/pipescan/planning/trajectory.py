@@ -23,7 +23,6 @@ from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.orientation import orientation_from_normal, tilt_angle
 from pipescan.planning.samples import (
     KIND_CODES,
-    SAMPLE_FIELDS,
     MotionKind,
     SampleBlock,
     SegmentTiming,
@@ -45,30 +44,18 @@ FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class Trajectory:
-    """A sampled scan trajectory (all arrays read-only).
+class Trajectory(SampleBlock):
+    """A whole sampled scan trajectory: one :class:`SampleBlock` of every sample, from 0.
+
+    The per-sample arrays are those of :class:`SampleBlock` (``t, segment, kind, s, x, dx,
+    ddx, q, dq, ddq, u, v, tilt``, read-only; ``start`` is 0); the trajectory adds what is known
+    of each segment.
 
     Attributes
     ----------
-    t : ndarray, shape (n,) [s]
-        ``k T_S``, strictly increasing.
-    segment : ndarray of int, shape (n,)
-        Segment index of each sample, from 0 in time order.
-    kind : ndarray of int, shape (n,)
-        Kind code of each sample: the index of its :class:`SegmentKind` in :data:`KIND_CODES`.
     kinds : tuple of SegmentKind
-        Kind of each segment.
-    s : ndarray, shape (n,) [m]
-        Distance the transducer point has travelled within the segment.
-    x, dx, ddx : ndarray, shape (n, 4) [m, m, m, rad] and rates
-        Task trajectory ``X, Y, Z, phi`` (``phi`` unwrapped) and its derivatives.
-    q, dq, ddq : ndarray, shape (n, 4) [rad, rad, m, rad] and rates
-        Joint trajectory (revolute joints unwrapped).
-    u, v : ndarray, shape (n,) [m]
-        Weld coordinates of scan samples; NaN for approach and retract samples.
-    tilt : ndarray, shape (n,) [rad]
-        Angle between the transducer axis and the inward surface normal, for scan, touch-down
-        and lift-off samples (NaN during the joint-space moves).
+        Kind of each segment (the code of sample ``k`` is the index of
+        ``kinds[segment[k]]`` in :data:`KIND_CODES`).
     segment_start, segment_duration : ndarray, shape (m,) [s]
         Start time and duration of each segment.
     segment_length : ndarray, shape (m,) [m]
@@ -80,20 +67,7 @@ class Trajectory:
         joint-space move where the segment has no length).
     """
 
-    t: FloatArray
-    segment: NDArray[np.int64]
-    kind: NDArray[np.int64]
     kinds: tuple[SegmentKind, ...]
-    s: FloatArray
-    x: FloatArray
-    dx: FloatArray
-    ddx: FloatArray
-    q: FloatArray
-    dq: FloatArray
-    ddq: FloatArray
-    u: FloatArray
-    v: FloatArray
-    tilt: FloatArray
     segment_start: FloatArray
     segment_duration: FloatArray
     segment_length: FloatArray
@@ -109,15 +83,7 @@ class Trajectory:
             motions = tuple(MotionKind.JOINT_SPACE if np.isnan(n) else MotionKind.CARTESIAN
                             for n in np.asarray(self.segment_length, dtype=float))  # fmt: skip
             object.__setattr__(self, "motions", motions)
-        for name in (*SAMPLE_FIELDS, "segment_start", "segment_duration", "segment_length"):
-            arr = getattr(self, name)
-            if arr.flags.writeable:
-                arr = arr.view()
-                arr.setflags(write=False)
-                object.__setattr__(self, name, arr)
-
-    def __len__(self) -> int:
-        return int(self.t.shape[0])
+        super().__post_init__()  # every array read-only
 
     @property
     def duration(self) -> float:
@@ -143,10 +109,8 @@ class Trajectory:
 
     def blocks(self, rows: int = 65536) -> Iterator[SampleBlock]:
         """The samples as consecutive blocks of at most ``rows`` samples (views, no copies)."""
-        n = len(self)
-        for a in range(0, n, rows):
-            sl = slice(a, min(n, a + rows))
-            yield SampleBlock(a, **{name: getattr(self, name)[sl] for name in SAMPLE_FIELDS})
+        for a in range(0, len(self), rows):
+            yield self.rows(a, a + rows)
 
 
 def collect_trajectory(
@@ -158,6 +122,7 @@ def collect_trajectory(
     """
     arrays = concatenate_blocks(blocks)
     return Trajectory(
+        0,
         **arrays,  # type: ignore[arg-type]
         kinds=tuple(tm.kind for tm in timings),
         segment_start=np.array([tm.start for tm in timings]),
