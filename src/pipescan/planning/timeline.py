@@ -263,9 +263,12 @@ def check_every_segment_sampled(timings: Sequence[SegmentTiming], sample_time: f
     ]
     if missing:
         k = missing[0]
+        length = timings[k].length
+        along = "" if length is None else f", {length:.6g} m"
         raise ParameterError(
             "MotionSpec", "sample_time", sample_time,
             f"must be short enough that every segment gets a sample; {len(missing)} of {n} get "
             f"none, the first segment {k} ({timings[k].kind.value}, "
-            f"{timings[k].duration:.6g} s long)",
+            f"{timings[k].duration:.6g} s{along} long): a shorter sample time, or a scan "
+            "without so short a segment (ScanSpec.span, ScanSpec.spacing)",
         )  # fmt: skip
