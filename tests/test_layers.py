@@ -102,12 +102,13 @@ def test_imports_point_down_only(path):
     assert not bad, f"{path.relative_to(ROOT)} imports upwards or sideways: " + "; ".join(bad)
 
 
-def test_no_import_cycles():
+def import_cycles(sources: list[Path], root: Path = ROOT) -> list[list[str]]:
+    """The groups of modules that import one another in a loop (module-level imports)."""
     graph: dict[str, set[str]] = {}
-    for path in SOURCES:
-        me = _module_name(path)
+    for path in sources:
+        me = _module_name(path, root)
         deps = graph.setdefault(me, set())
-        for name, _, top in _imports(path):
+        for name, _, top in _imports(path, root):
             if top and name != me:
                 deps.add(name)
     # Tarjan's strongly connected components; any component of more than one module is a cycle
@@ -143,32 +144,24 @@ def test_no_import_cycles():
     for v in sorted(graph):
         if v not in index:
             visit(v)
-    # a package __init__ that re-exports its own submodules is not a loop of meaning
-    cycles = [c for c in cycles if not _only_package_reexport(c, graph)]
+    return cycles
+
+
+def test_no_import_cycles():
+    cycles = import_cycles(SOURCES)
     assert not cycles, f"import cycles: {cycles}"
 
 
-def _only_package_reexport(component: list[str], graph: dict[str, set[str]]) -> bool:
-    """A cycle made only by a package ``__init__`` importing its submodules, which import
-    one another through their full names (``pipescan.geometry.welds.base``)."""
-    packages = [m for m in component if (ROOT.parent / Path(*m.split("."))).is_dir()]
-    rest = [m for m in component if m not in packages]
-    sub = {m: {d for d in graph[m] if d in rest} for m in rest}
-    # without the packages, the rest must be acyclic
-    seen: set[str] = set()
-    done: set[str] = set()
-
-    def acyclic(v: str) -> bool:
-        if v in done:
-            return True
-        if v in seen:
-            return False
-        seen.add(v)
-        ok = all(acyclic(w) for w in sub[v])
-        done.add(v)
-        return ok
-
-    return bool(packages) and all(acyclic(v) for v in rest)
+def test_the_cycle_check_finds_a_loop(tmp_path):
+    root = tmp_path / "pipescan"
+    (root / "planning").mkdir(parents=True)
+    for name in ("__init__.py", "planning/__init__.py"):
+        (root / name).write_text("")
+    (root / "planning" / "a.py").write_text("from pipescan.planning import b\n")
+    (root / "planning" / "b.py").write_text("import pipescan.planning.a\n")
+    (root / "planning" / "c.py").write_text("def f():\n    from pipescan.planning import a\n")
+    sources = sorted(root.rglob("*.py"))
+    assert import_cycles(sources, root) == [["pipescan.planning.a", "pipescan.planning.b"]]
 
 
 def test_the_check_catches_an_upward_and_a_sideways_import(tmp_path):
