@@ -95,6 +95,12 @@ class Violation:
         One line naming the check, joint, segment, time, value and limit.
     joint : str or None
         Joint name for the joint checks.
+    side : str or None
+        The side of the weld, for the coverage checks (``run + branch`` for a combined figure).
+    station : int or None
+        The station (sweep) of the coverage checks, from 0.
+    u_m : float or None
+        Its weld coordinate ``u`` [m].
     """
 
     check: str
@@ -104,9 +110,13 @@ class Violation:
     limit: float
     message: str
     joint: str | None = None
+    side: str | None = None
+    station: int | None = None
+    u_m: float | None = None
 
     def to_dict(self) -> JSONValue:
-        """JSON-ready dict (``check, segment, t, value, limit, message, joint``)."""
+        """JSON-ready dict (``check, segment, t, value, limit, message, joint, side, station,
+        u_m``)."""
         return jsonable({f.name: getattr(self, f.name) for f in fields(self)})
 
 
@@ -136,6 +146,7 @@ class Report:
     spacing: Mapping[str, float | str | None]
     inputs: Mapping[str, Jsonable] = field(default_factory=dict)
     min_transit_clearance_m: float | None = None
+    coverage: Mapping[str, Jsonable] | None = None
 
     def to_dict(self) -> dict[str, JSONValue]:
         """JSON-ready dict: ``schema``, the measurements, ``violations`` and the inputs."""

@@ -6,6 +6,7 @@ from collections.abc import Mapping, Sequence
 
 from pipescan.kinematics.manipulator import Manipulator
 from pipescan.planning.checks.clearance import ClearanceCheck, Part
+from pipescan.planning.checks.coverage import coverage_violations
 from pipescan.planning.checks.joints import JointPositionCheck, joint_rate_checks
 from pipescan.planning.checks.margins import SingularityCheck
 from pipescan.planning.checks.report import Jsonable, Report, SpacingSummary
@@ -13,6 +14,8 @@ from pipescan.planning.checks.spacing import spacing_violation
 from pipescan.planning.checks.tilt import TiltCheck
 from pipescan.planning.checks.worst import Check
 from pipescan.planning.checks_spec import ChecksSpec
+from pipescan.planning.coverage.result import Coverage
+from pipescan.planning.coverage.summary import coverage_summary
 from pipescan.planning.samples import MotionKind, SampleBlock
 from pipescan.planning.trajectory import Trajectory
 
@@ -72,12 +75,15 @@ class PlanChecks:
         path_length: float,
         spacing: SpacingSummary | None = None,
         inputs: Mapping[str, Jsonable] | None = None,
+        coverage: Coverage | None = None,
     ) -> Report:
-        """The report of everything fed so far."""
+        """The report of everything fed so far, with the coverage checks when given one."""
         violations = [v for check in self.all for v in check.violations()]
         extra = spacing_violation(spacing, self.spec.max_spacing_error)
         if extra is not None:
             violations.append(extra)
+        if coverage is not None:
+            violations += coverage_violations(coverage, self.spec)
         violations.sort(key=lambda v: (v.t if v.t is not None else -1.0, v.check))
         sing, tilt = self.singularity, self.tilt
         return Report(
@@ -101,6 +107,7 @@ class PlanChecks:
             inputs=dict(inputs or {}),
             min_transit_clearance_m=None if self.clearance is None
             else self.clearance.min_clearance_m,
+            coverage=None if coverage is None else coverage_summary(coverage),
         )  # fmt: skip
 
 
