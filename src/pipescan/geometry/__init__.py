@@ -28,6 +28,7 @@ from pipescan.geometry.welds import (
     ElbowWeld,
     LongitudinalWeld,
     Side,
+    SweepGeometry,
     Weld,
     register_weld,
 )
@@ -57,6 +58,7 @@ __all__ = [
     "ElbowWeld",
     "LongitudinalWeld",
     "Side",
+    "SweepGeometry",
     "Weld",
     "register_weld",
 ]

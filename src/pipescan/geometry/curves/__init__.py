@@ -13,6 +13,12 @@ from pipescan.geometry.curves.cylinders import (
     CylinderSplineCurve,
     RunPipeSection,
 )
+from pipescan.geometry.curves.geodesics import (
+    CylinderGeodesic,
+    CylinderMap,
+    UnrolledParallelCurve,
+)
+from pipescan.geometry.curves.nearest import nearest_on_curve
 from pipescan.geometry.curves.primitives import AxialLine, CircleArc, Line, ShiftedCurve
 from pipescan.geometry.curves.torus import Torus, TorusCircle, TorusOffsetCurve
 
@@ -29,4 +35,8 @@ __all__ = [
     "CylinderIntersection",
     "RunPipeSection",
     "CylinderSplineCurve",
+    "CylinderMap",
+    "CylinderGeodesic",
+    "UnrolledParallelCurve",
+    "nearest_on_curve",
 ]

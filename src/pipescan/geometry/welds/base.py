@@ -9,11 +9,15 @@ Every weld type is a frozen dataclass subclass of :class:`Weld` whose fields are
   and branch welds, the height ``Z`` for the longitudinal seam);
 - ``sides``: the :class:`Side` values a scan may take;
 - ``surface(side)``: the part surface on that side (a :class:`~pipescan.geometry.surfaces.Surface`);
-- ``sweep(side, foot, v0, v1)``: the sweep curve leaving the weld at weld parameter ``foot``,
-  from offset ``v0`` to offset ``v1`` (distances along the sweep curve, exact), with its
-  parameter-to-offset map;
-- ``offset_curve(side, v, w0, w1)``: the points at offset ``v`` for weld parameters in
-  ``[w0, w1]``; its own parameter *is* the weld parameter;
+- ``sweep(side, foot, v0, v1, geometry=...)``: the sweep curve leaving the weld at weld
+  parameter ``foot``, from offset ``v0`` to offset ``v1`` (distances along the sweep curve,
+  exact), with its parameter-to-offset map; ``geometry`` (a :class:`SweepGeometry`) chooses
+  between the sweeps of the paper and the geodesics leaving the weld at right angles;
+- ``offset_curve(side, v, w0, w1, geometry=...)``: the points at offset ``v`` for weld
+  parameters in ``[w0, w1]``; its own parameter *is* the weld parameter;
+- ``weld_coordinates(side, points)``: for points on the side's surface, the weld parameter of
+  the nearest centreline point, the surface distance to the centreline and the direction
+  towards it;
 - ``meshes(side=None, extent=...)``: grids of the pipes for plotting; ``clearance(points)``.
 
 When the geometry refuses a scan parameter (a side the weld does not have, a start off the
@@ -37,13 +41,16 @@ from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import InputError, ParameterError
 from pipescan.geometry.arclength.quadrature import arc_length
-from pipescan.geometry.curves.base import TWO_PI, Curve, Reversed, check_range
+from pipescan.geometry.curves.base import TWO_PI, Z0, Curve, Reversed, check_range
+from pipescan.geometry.curves.nearest import nearest_on_curve
 from pipescan.geometry.curves.primitives import CircleArc
 from pipescan.geometry.surfaces import Surface
 from pipescan.validation import check_number
 
 __all__ = [
     "Side",
+    "SweepGeometry",
+    "check_geometry",
     "Weld",
     "Sweep",
     "Mesh",
@@ -54,6 +61,7 @@ __all__ = [
     "check_range",
     "circle_z",
     "cylinder_mesh",
+    "girth_coordinates",
     "SCAN",
 ]
 
@@ -75,6 +83,33 @@ class Side(enum.Enum):
     ELBOW = "elbow"
     RUN = "run"
     BRANCH = "branch"
+
+
+class SweepGeometry(enum.Enum):
+    """Which curves the sweeps follow (``ScanSpec.sweep_geometry``; the values are the config's
+    words).
+
+    ``NORMAL``: surface geodesics leaving the weld centreline at right angles, so that the
+    offset ``v`` along a sweep is the surface distance from the weld. ``PAPER``: the sweeps of
+    the reference paper, which on the branch weld are the vertical sections of the run pipe and
+    the vertical lines of the branch pipe (they meet the weld at an angle). On the
+    circumferential, longitudinal and elbow welds both give the same curves.
+    """
+
+    NORMAL = "normal"
+    PAPER = "paper"
+
+
+def check_geometry(geometry: SweepGeometry | str) -> SweepGeometry:
+    """The :class:`SweepGeometry` named by ``geometry``; ParameterError on
+    ``ScanSpec.sweep_geometry`` if it names none."""
+    try:
+        return SweepGeometry(geometry)
+    except ValueError:
+        valid = ", ".join(repr(g.value) for g in SweepGeometry)
+        raise ParameterError(
+            SCAN, "sweep_geometry", side_word(geometry), f"must be one of {valid}"
+        ) from None
 
 
 def check_offsets(v0: float, v1: float, owner: str) -> tuple[float, float]:
@@ -187,6 +222,17 @@ def cylinder_mesh(
     return (label, radius * np.cos(a), radius * np.sin(a), z)
 
 
+def girth_coordinates(
+    p: NDArray[np.float64], z_weld: float, sign: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Weld coordinates beside a girth weld at ``z_weld`` on a cylinder about ``z0``; ``sign``
+    is ``+1`` on the side ``Z > z_weld``, ``-1`` below (used where a point is on the weld)."""
+    w = np.mod(np.arctan2(p[..., 1], p[..., 0]), 2.0 * np.pi)
+    dz = p[..., 2] - z_weld
+    away = np.where(dz > 0.0, 1.0, np.where(dz < 0.0, -1.0, sign))
+    return w, np.abs(dz), -away[..., None] * Z0
+
+
 def side_word(side: object) -> object:
     """The config word of a side (its value), or the object itself, for an error message."""
     return side.value if isinstance(side, enum.Enum) else side
@@ -221,13 +267,31 @@ class Weld(abc.ABC):
         """The part surface on ``side`` (signed distance, inward normal and its rates)."""
 
     @abc.abstractmethod
-    def sweep(self, side: Side, foot: float, v0: float, v1: float) -> Sweep:
+    def sweep(
+        self,
+        side: Side,
+        foot: float,
+        v0: float,
+        v1: float,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> Sweep:
         """Sweep curve at weld parameter ``foot`` from offset ``v0`` to ``v1`` [m], with its
-        parameter-to-offset map; ``v0 > v1`` runs back towards the weld."""
+        parameter-to-offset map; ``v0 > v1`` runs back towards the weld. ``geometry`` chooses
+        the sweep curves (:class:`SweepGeometry`)."""
 
     @abc.abstractmethod
-    def offset_curve(self, side: Side, v: float, w0: float, w1: float) -> Curve:
-        """Points at offset ``v`` [m] for weld parameters ``w0 <= w <= w1`` (parameter ``w``)."""
+    def offset_curve(
+        self,
+        side: Side,
+        v: float,
+        w0: float,
+        w1: float,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> Curve:
+        """Points at offset ``v`` [m] for weld parameters ``w0 <= w <= w1`` (parameter ``w``):
+        the ends of the sweeps of ``geometry`` at ``v``."""
 
     @abc.abstractmethod
     def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]:
@@ -275,14 +339,74 @@ class Weld(abc.ABC):
         """ParameterError on ``ScanSpec.start_angle`` if ``start`` is not on the weld."""
         check_number(SCAN, "start_angle", start)
 
-    def check_extent(self, side: Side, v: float, w0: float, w1: float, parameter: str) -> None:
+    def check_extent(
+        self,
+        side: Side,
+        v: float,
+        w0: float,
+        w1: float,
+        parameter: str,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> None:
         """ParameterError on ``ScanSpec.<parameter>`` (``"offset"``, ``"sweep_length"``) if
-        offset ``v`` [m] leaves the part somewhere in ``[w0, w1]``; no limit by default."""
+        offset ``v`` [m] along the sweeps of ``geometry`` leaves the part somewhere in
+        ``[w0, w1]``; no limit by default."""
         self.check_side(side)
+        check_geometry(geometry)
 
-    def sweep_curve(self, side: Side, foot: float, v0: float, v1: float) -> Curve:
-        """``sweep(side, foot, v0, v1).curve``."""
-        return self.sweep(side, foot, v0, v1).curve
+    def sweep_curve(
+        self,
+        side: Side,
+        foot: float,
+        v0: float,
+        v1: float,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> Curve:
+        """``sweep(side, foot, v0, v1, geometry=geometry).curve``."""
+        if geometry is SweepGeometry.PAPER:  # plug-in weld types may not take the keyword
+            return self.sweep(side, foot, v0, v1).curve
+        return self.sweep(side, foot, v0, v1, geometry=geometry).curve
+
+    def weld_coordinates(
+        self, side: Side, points: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Weld coordinates of points on the surface of ``side``.
+
+        The base class gives a generic numerical answer for weld types that know no better: the
+        nearest centreline point in space (a coarse grid, then Newton's method), the straight
+        distance to it (the chord, which is shorter than the surface distance by a relative
+        ``~ (v kappa)^2 / 24`` for a surface curvature ``kappa``), and the direction to it
+        projected onto the surface's tangent plane. The weld types of pipescan override it
+        with exact surface distances.
+
+        Parameters
+        ----------
+        side : Side
+        points : array_like, shape (..., 3) [m]
+            Points on the surface of ``side``.
+
+        Returns
+        -------
+        w : ndarray, shape (...)
+            Weld parameter of the foot of the shortest surface path to the centreline, inside
+            the centreline's parameter interval.
+        v_perp : ndarray, shape (...) [m]
+            That path's length, ``>= 0``: the surface distance to the weld centreline.
+        toward : ndarray, shape (..., 3)
+            Unit tangent vector of the surface at the point, along that path towards the weld
+            (zero for a point on the centreline, where it has no direction).
+        """
+        s = self.check_side(side)
+        p = np.asarray(points, dtype=float)
+        w, foot = nearest_on_curve(self.centreline, p)
+        d = foot - p
+        n = self.surface(s).inward_normal(p)
+        t = d - np.sum(d * n, axis=-1, keepdims=True) * n
+        norm = np.linalg.norm(t, axis=-1, keepdims=True)
+        toward = np.where(norm > 1e-15, t / np.where(norm > 1e-15, norm, 1.0), 0.0)
+        return w, np.linalg.norm(d, axis=-1), toward
 
     def weld_arc_length(self, w0: float, w: ArrayLike) -> NDArray[np.float64]:
         """Arc length along the centreline from ``w0`` to each ``w``, shape ``w.shape`` [m].

@@ -34,11 +34,14 @@ from pipescan.geometry.welds.base import (
     Mesh,
     Side,
     Sweep,
+    SweepGeometry,
     Weld,
+    check_geometry,
     check_offsets,
     check_range,
     oriented,
 )
+from pipescan.geometry.welds.branch_unrolled import UnrolledSide, branch_side, run_side
 from pipescan.geometry.welds.registry import register_weld
 from pipescan.validation import set_number
 
@@ -107,6 +110,12 @@ class BranchWeld(Weld):
     parameter: ``u`` of eq. 19 (the base-frame azimuth is ``u + gamma``). Sides ``run`` (on V2;
     sweeps are the vertical sections of eq. 27, from section arc length ``v0`` to ``v1``) and
     ``branch`` (on V1; sweeps are vertical lines going up from the weld).
+
+    With ``geometry=SweepGeometry.NORMAL`` the sweeps of both sides are instead the geodesics
+    of the side's cylinder leaving the weld at right angles (helices, straight lines on the
+    unrolled cylinder; :mod:`~pipescan.geometry.welds.branch_unrolled`), the offset ``v`` is
+    their arc length, which is the surface distance from the weld, and the offset curves are
+    the curves at that distance (exact, closed form).
 
     The run side's surface is V2's whole cylinder (points inside V1 are not part of the real
     surface but are not excluded). Its offset curves have no closed form: they are
@@ -185,8 +194,30 @@ class BranchWeld(Weld):
         """Shortest run-side section length from the weld to V2's side over ``[w0, w1]`` [m]."""
         return _section_length_to_side(self.r1, self.r2, _angle_interval_max_abs_cos(w0, w1))
 
-    def check_extent(self, side: Side, v: float, w0: float, w1: float, parameter: str) -> None:
-        if self.check_side(side) is Side.BRANCH:
+    def unrolled(self, side: Side) -> UnrolledSide:
+        """The cylinder of ``side`` unrolled, with the weld centreline on it."""
+        make = branch_side if self.check_side(side) is Side.BRANCH else run_side
+        return make(self.r1, self.r2, self.z0k, self.gamma)
+
+    @cached_property
+    def _unrolled(self) -> dict[Side, UnrolledSide]:
+        return {s: self.unrolled(s) for s in self.sides}
+
+    def check_extent(
+        self,
+        side: Side,
+        v: float,
+        w0: float,
+        w1: float,
+        parameter: str,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> None:
+        s = self.check_side(side)
+        if check_geometry(geometry) is SweepGeometry.NORMAL:
+            self._check_normal_extent(s, v, w0, w1, parameter)
+            return
+        if s is Side.BRANCH:
             return
         limit = self.length_to_side(w0, w1)
         if not v < limit * (1.0 - 1e-9):
@@ -197,6 +228,50 @@ class BranchWeld(Weld):
                 f"an offset of {v!r} m along the run pipe's section runs past the side of the run "
                 f"pipe (the section from the weld to the side is {limit:.6g} m long at its "
                 "shortest in the scanned range)",
+            )
+
+    def normal_reach(self, side: Side, w0: float, w1: float) -> tuple[float, str]:
+        """The largest offset the normal sweeps may reach over feet ``[w0, w1]`` [m] and why.
+
+        On the branch side the parallel curves of the (unrolled) weld line stay simple only
+        short of its smallest radius of curvature on the side's concave parts (the valleys at
+        ``u = 0, pi``), over the whole weld line: beyond it a point's nearest weld point is no
+        longer its own foot. The run side is convex (the oval around the branch pipe); there
+        the geodesics must not wrap past the bottom of the run pipe, where they meet those
+        from the other side of the branch.
+        """
+        side = self.check_side(side)
+        unrolled = self._unrolled[side]
+        if side is Side.BRANCH:
+            limit, where = unrolled.focal_limit
+            return limit, (
+                f"the smallest radius of curvature of the weld line unrolled on the branch "
+                f"pipe, on its concave side, is {limit:.6g} m (at u = {where:.6g} rad); the "
+                "parallel curves beyond it intersect themselves"
+            )
+        feet = np.linspace(w0, w1, max(2, math.ceil((w1 - w0) / 0.002) + 1))
+        c, n = unrolled.normal(feet)
+        r2 = self.r2
+        with np.errstate(divide="ignore"):
+            down = np.where(n[:, 1] < 0.0, (c[:, 1] + 0.5 * math.pi * r2) / -n[:, 1], np.inf)
+            up = np.where(n[:, 1] > 0.0, (1.5 * math.pi * r2 - c[:, 1]) / n[:, 1], np.inf)
+        reach = np.minimum(down, up)
+        i = int(np.argmin(reach))
+        limit = float(reach[i])
+        return limit, (
+            f"the normal geodesics reach the bottom of the run pipe after {limit:.6g} m at the "
+            f"shortest in the scanned range (from the foot at u = {feet[i]:.6g} rad)"
+        )
+
+    def _check_normal_extent(self, side: Side, v: float, w0: float, w1: float, name: str) -> None:
+        limit, why = self.normal_reach(side, w0, w1)
+        if not v < limit * (1.0 - 1e-9):
+            raise ParameterError(
+                SCAN,
+                name,
+                v,
+                f"an offset of {v!r} m along the normal sweeps on the {side.value} side is too "
+                f"far: {why}",
             )
 
     def section_radius(self, foot: ArrayLike, v: ArrayLike) -> NDArray[np.float64]:
@@ -214,11 +289,23 @@ class BranchWeld(Weld):
     def _section(self, foot: float, r_start: float, r_end: float) -> RunPipeSection:
         return RunPipeSection(self.r2, self.z0k, self.gamma, foot, r_start, r_end)
 
-    def sweep(self, side: Side, foot: float, v0: float, v1: float) -> Sweep:
+    def sweep(
+        self,
+        side: Side,
+        foot: float,
+        v0: float,
+        v1: float,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> Sweep:
         s = self.check_side(side)
         v0, v1 = check_offsets(v0, v1, "BranchWeld.sweep")
         lo, hi = min(v0, v1), max(v0, v1)
         foot = float(foot)
+        if check_geometry(geometry) is SweepGeometry.NORMAL:
+            self._check_normal_extent(s, hi, foot, foot, "sweep_length")
+            geodesic = self._unrolled[s].sweep(foot, lo, hi)
+            return oriented(geodesic, AffineOffset(0.0, 1.0, 0.0), foot, v0, v1)
         if s is Side.BRANCH:
             base = self.centreline.point(foot)
             line = Line(base + lo * Z0, base + hi * Z0)
@@ -241,10 +328,21 @@ class BranchWeld(Weld):
         height = np.sqrt(np.maximum(self.r2**2 - (r * np.cos(w)) ** 2, 0.0))
         return t, np.arctan2(height, r * np.cos(w))
 
-    def offset_curve(self, side: Side, v: float, w0: float, w1: float) -> Curve:
+    def offset_curve(
+        self,
+        side: Side,
+        v: float,
+        w0: float,
+        w1: float,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> Curve:
         s = self.check_side(side)
         w0, w1 = check_range(w0, w1, "BranchWeld.offset_curve")
         v = float(v)
+        if check_geometry(geometry) is SweepGeometry.NORMAL:
+            self._check_normal_extent(s, v, w0, w1, "offset")
+            return self._unrolled[s].parallel(v, w0, w1, self.r1)
         if s is Side.BRANCH:
             return ShiftedCurve(self.centreline, v * Z0, w0, w1)
         self.check_extent(s, v, w0, w1, "offset")
@@ -261,6 +359,29 @@ class BranchWeld(Weld):
             if err <= self.spline_tol or n > 20000:
                 return curve
             n = 2 * n - 1
+
+    def weld_coordinates(
+        self, side: Side, points: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Weld coordinates of points on the pipe of ``side`` (see ``Weld.weld_coordinates``).
+
+        Exact: on the unrolled cylinder, the nearest point of the weld line's closed-form image
+        (Newton's method from a grid of 32 weld parameters and from the point's own azimuth,
+        the better of the two; to about 1e-12 m). On the run side a point's angle about V2's
+        axis is taken within half a turn of the top of V2, so that the shortest path does not
+        wrap past the bottom.
+        """
+        s = self.check_side(side)
+        p = np.asarray(points, dtype=float)
+        if s is Side.BRANCH:
+            guess = np.arctan2(p[..., 1], p[..., 0]) - self.gamma
+        else:
+            c, sn = math.cos(self.gamma), math.sin(self.gamma)
+            along = -sn * p[..., 0] + c * p[..., 1]
+            across = c * p[..., 0] + sn * p[..., 1]
+            guess = np.arctan2(along, across)
+        w, v_perp, toward = self._unrolled[s].coordinates(p, guess)
+        return w, v_perp, toward
 
     def section_point(self, foot: ArrayLike, r: ArrayLike) -> NDArray[np.float64]:
         """The run-side point at weld parameter ``foot`` and radial distance ``r``, (..., 3) [m]."""

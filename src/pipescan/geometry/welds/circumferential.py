@@ -16,11 +16,14 @@ from pipescan.geometry.welds.base import (
     Mesh,
     Side,
     Sweep,
+    SweepGeometry,
     Weld,
+    check_geometry,
     check_offsets,
     check_range,
     circle_z,
     cylinder_mesh,
+    girth_coordinates,
     oriented,
 )
 from pipescan.geometry.welds.registry import register_weld
@@ -36,7 +39,8 @@ class CircumferentialWeld(Weld):
 
     Weld parameter: the base-frame azimuth ``w`` [rad]. Sides ``above`` (towards ``+z0``) and
     ``below``. Sweep: the line along ``z0`` at the foot's azimuth from ``z_weld +- v0`` to
-    ``z_weld +- v1``. Offset curve: the circle at ``Z = z_weld +- v``.
+    ``z_weld +- v1``. Offset curve: the circle at ``Z = z_weld +- v``. The sweeps leave the weld
+    at right angles along geodesics, so both :class:`SweepGeometry` values give these curves.
 
     Parameters
     ----------
@@ -71,7 +75,16 @@ class CircumferentialWeld(Weld):
         self.check_side(side)
         return CylinderSurface(self.radius)
 
-    def sweep(self, side: Side, foot: float, v0: float, v1: float) -> Sweep:
+    def sweep(
+        self,
+        side: Side,
+        foot: float,
+        v0: float,
+        v1: float,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> Sweep:
+        check_geometry(geometry)
         sign = self._sign(side)
         v0, v1 = check_offsets(v0, v1, "CircumferentialWeld.sweep")
         lo, hi = min(v0, v1), max(v0, v1)
@@ -79,10 +92,28 @@ class CircumferentialWeld(Weld):
         line = Line(base + sign * lo * Z0, base + sign * hi * Z0)
         return oriented(line, AffineOffset(lo, 1.0, 0.0), foot, v0, v1)
 
-    def offset_curve(self, side: Side, v: float, w0: float, w1: float) -> CircleArc:
+    def offset_curve(
+        self,
+        side: Side,
+        v: float,
+        w0: float,
+        w1: float,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> CircleArc:
+        check_geometry(geometry)
         sign = self._sign(side)
         w0, w1 = check_range(w0, w1, "CircumferentialWeld.offset_curve")
         return circle_z(self.radius, self.z_weld + sign * float(v), w0, w1)
+
+    def weld_coordinates(
+        self, side: Side, points: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Weld coordinates of points on the pipe (see ``Weld.weld_coordinates``), closed form:
+        ``w`` the azimuth in ``[0, 2 pi)``, ``v_perp = |Z - z_weld|`` (along ``z0``, the
+        shortest path on the cylinder), ``toward = -+z0``."""
+        sign = self._sign(side)
+        return girth_coordinates(np.asarray(points, dtype=float), self.z_weld, sign)
 
     def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
         """Signed distance of points from the part, the pipe taken as a solid [m], shape (...).

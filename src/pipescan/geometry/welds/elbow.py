@@ -20,11 +20,14 @@ from pipescan.geometry.welds.base import (
     Mesh,
     Side,
     Sweep,
+    SweepGeometry,
     Weld,
+    check_geometry,
     check_offsets,
     check_range,
     circle_z,
     cylinder_mesh,
+    girth_coordinates,
     oriented,
 )
 from pipescan.geometry.welds.registry import register_weld
@@ -57,6 +60,12 @@ class ElbowWeld(Weld):
     extrados is ``alpha = w - bend_azimuth - pi``. Elbow-side sweeps are the torus circles of
     constant ``alpha``, bend angle ``theta`` from ``v0 / (R_b + R cos alpha)`` to
     ``v1 / (R_b + R cos alpha)``; offset curves are :class:`TorusOffsetCurve`.
+
+    Both :class:`SweepGeometry` values give these curves: the sweeps of both sides leave the
+    weld at right angles. On the pipe side they are geodesics (lines along ``z0``); on the
+    elbow they are parallels of the torus, perpendicular to the weld but not geodesics (except
+    on the extrados and the intrados), so there ``v`` is a little more than the surface
+    distance from the weld.
 
     Parameters
     ----------
@@ -126,7 +135,17 @@ class ElbowWeld(Weld):
     def _ring(self, w: float) -> float:
         return self.bend_radius + self.radius * math.cos(w + self.alpha_shift)
 
-    def check_extent(self, side: Side, v: float, w0: float, w1: float, parameter: str) -> None:
+    def check_extent(
+        self,
+        side: Side,
+        v: float,
+        w0: float,
+        w1: float,
+        parameter: str,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> None:
+        check_geometry(geometry)
         if self.check_side(side) is Side.PIPE:
             return
         min_cos = _angle_interval_min_cos(w0 + self.alpha_shift, w1 + self.alpha_shift)
@@ -141,7 +160,16 @@ class ElbowWeld(Weld):
                 f"elbow's bend_angle = {self.bend_angle!r} rad",
             )
 
-    def sweep(self, side: Side, foot: float, v0: float, v1: float) -> Sweep:
+    def sweep(
+        self,
+        side: Side,
+        foot: float,
+        v0: float,
+        v1: float,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> Sweep:
+        check_geometry(geometry)
         s = self.check_side(side)
         v0, v1 = check_offsets(v0, v1, "ElbowWeld.sweep")
         lo, hi = min(v0, v1), max(v0, v1)
@@ -162,12 +190,48 @@ class ElbowWeld(Weld):
         circle = TorusCircle(self.torus, foot + self.alpha_shift, lo / ring, hi / ring)
         return oriented(circle, AffineOffset(0.0, ring, 0.0), foot, v0, v1)
 
-    def offset_curve(self, side: Side, v: float, w0: float, w1: float) -> Curve:
+    def offset_curve(
+        self,
+        side: Side,
+        v: float,
+        w0: float,
+        w1: float,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> Curve:
+        check_geometry(geometry)
         s = self.check_side(side)
         w0, w1 = check_range(w0, w1, "ElbowWeld.offset_curve")
         if s is Side.PIPE:
             return circle_z(self.radius, self.z_weld + float(v), w0, w1)
         return TorusOffsetCurve(self.torus, float(v), self.alpha_shift, w0, w1)
+
+    def weld_coordinates(
+        self, side: Side, points: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Weld coordinates of points on the pipe or the elbow (see ``Weld.weld_coordinates``).
+
+        Pipe side, closed form: ``w`` the azimuth, ``v_perp = |Z - z_weld|``, ``toward = -z0``.
+        Elbow side: ``w`` the foot of the torus circle through the point (the sweep through
+        it), ``v_perp = (R_b + R cos alpha) |theta|``, the length of that circle's arc from the
+        weld, and ``toward`` along it. The arc meets the weld at right angles but is not a
+        geodesic (except on the extrados and the intrados), so this ``v_perp`` is an upper
+        bound of the surface distance; ``docs/welds.md`` gives the difference measured.
+        """
+        s = self.check_side(side)
+        p = np.asarray(points, dtype=float)
+        if s is Side.PIPE:
+            return girth_coordinates(p, self.z_weld, 1.0)
+        t = self.torus
+        q = p - t.centre
+        x, y = q @ t.e1, q @ t.e2
+        theta = np.arctan2(y, x)
+        alpha = np.arctan2(q @ t.e3, np.hypot(x, y) - t.bend_radius)
+        ring = t.bend_radius + t.tube_radius * np.cos(alpha)
+        w = np.mod(alpha - self.alpha_shift, TWO_PI)
+        circ = -np.sin(theta)[..., None] * t.e1 + np.cos(theta)[..., None] * t.e2
+        away = np.where(theta >= 0.0, 1.0, -1.0)[..., None]
+        return w, ring * np.abs(theta), -away * circ
 
     def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
         """Signed distance from the straight pipe (``Z >= z_weld``) and the elbow (bend angles

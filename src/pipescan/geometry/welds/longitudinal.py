@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import ParameterError
+from pipescan.geometry.curves.base import Z0
 from pipescan.geometry.curves.primitives import AxialLine, CircleArc
 from pipescan.geometry.surfaces import CylinderSurface
 from pipescan.geometry.welds.base import (
@@ -18,7 +19,9 @@ from pipescan.geometry.welds.base import (
     Mesh,
     Side,
     Sweep,
+    SweepGeometry,
     Weld,
+    check_geometry,
     check_offsets,
     check_range,
     cylinder_mesh,
@@ -39,7 +42,8 @@ class LongitudinalWeld(Weld):
     ``ccw`` (towards increasing azimuth) and ``cw``. Sweep: the horizontal circle arc at the
     foot's height from azimuth ``azimuth +- v0 / R`` to ``azimuth +- v1 / R``. Offset curve: the
     line along ``z0`` at azimuth ``azimuth +- v / R``. An offset past half the circumference
-    (``v > pi R``) is refused.
+    (``v > pi R``) is refused. The sweeps leave the seam at right angles along geodesics, so
+    both :class:`SweepGeometry` values give these curves.
 
     Parameters
     ----------
@@ -109,7 +113,17 @@ class LongitudinalWeld(Weld):
         self.check_side(side)
         return CylinderSurface(self.radius)
 
-    def check_extent(self, side: Side, v: float, w0: float, w1: float, parameter: str) -> None:
+    def check_extent(
+        self,
+        side: Side,
+        v: float,
+        w0: float,
+        w1: float,
+        parameter: str,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> None:
+        check_geometry(geometry)
         self.check_side(side)
         if v > math.pi * self.radius:
             raise ParameterError(
@@ -120,7 +134,16 @@ class LongitudinalWeld(Weld):
                 f"(pi R = {math.pi * self.radius:.6g} m)",
             )
 
-    def sweep(self, side: Side, foot: float, v0: float, v1: float) -> Sweep:
+    def sweep(
+        self,
+        side: Side,
+        foot: float,
+        v0: float,
+        v1: float,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> Sweep:
+        check_geometry(geometry)
         sign = self._sign(side)
         v0, v1 = check_offsets(v0, v1, "LongitudinalWeld.sweep")
         lo, hi = min(v0, v1), max(v0, v1)
@@ -135,11 +158,43 @@ class LongitudinalWeld(Weld):
         )
         return oriented(arc, AffineOffset(0.0, self.radius, 0.0), foot, v0, v1)
 
-    def offset_curve(self, side: Side, v: float, w0: float, w1: float) -> AxialLine:
+    def offset_curve(
+        self,
+        side: Side,
+        v: float,
+        w0: float,
+        w1: float,
+        *,
+        geometry: SweepGeometry = SweepGeometry.PAPER,
+    ) -> AxialLine:
+        check_geometry(geometry)
         sign = self._sign(side)
         w0, w1 = check_range(w0, w1, "LongitudinalWeld.offset_curve")
         a = self.azimuth + sign * float(v) / self.radius
         return AxialLine(self.radius * math.cos(a), self.radius * math.sin(a), w0, w1)
+
+    def weld_coordinates(
+        self, side: Side, points: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Weld coordinates of points on the pipe (see ``Weld.weld_coordinates``), closed form on
+        the unrolled cylinder: ``w`` the height ``Z`` clipped to the seam, ``v_perp`` the plane
+        distance from the point to the seam, ``R |a - azimuth|`` (the arc along the circle, the
+        azimuth difference taken within half a turn) beside it and the distance to the nearer
+        end beyond it; ``toward`` along the circle (and ``z0``) towards the seam."""
+        sign = self._sign(side)
+        p = np.asarray(points, dtype=float)
+        a = np.arctan2(p[..., 1], p[..., 0])
+        da = np.mod(a - self.azimuth + math.pi, 2.0 * math.pi) - math.pi
+        arc = self.radius * da
+        w = np.clip(p[..., 2], self.z_start, self.z_end)
+        dz = p[..., 2] - w
+        v_perp = np.hypot(arc, dz)
+        on = v_perp <= 1e-15
+        safe = np.where(on, 1.0, v_perp)
+        circ = np.stack([-np.sin(a), np.cos(a), np.zeros_like(a)], axis=-1)
+        toward = -(arc / safe)[..., None] * circ - (dz / safe)[..., None] * Z0
+        toward = np.where(on[..., None], -sign * circ, toward)
+        return w, v_perp, toward
 
     def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
         """Signed distance of points from the part, the pipe taken as a solid [m], shape (...).

@@ -1,0 +1,216 @@
+"""The branch weld's centreline unrolled onto each of its two cylinders.
+
+Both pipes of a tee are cylinders, so each side unrolls isometrically onto a plane
+(:class:`~pipescan.geometry.curves.geodesics.CylinderMap`), where the weld centreline has a
+closed form, its surface distances are plane distances, the geodesics leaving it at right
+angles are its normal lines and the curves at distance ``v`` from it are its parallel curves.
+
+- Run pipe V2 (radius ``r2``, axis ``a = Rz(gamma) y0`` through ``(0, 0, z0k)``, angle ``b``
+  from ``e1 = Rz(gamma) x0`` towards ``z0``): the centreline is
+  ``c(u) = (t, sigma) = (r1 sin u, r2 acos(k cos u))``, ``k = r1 / r2``: a convex oval around
+  the branch pipe's footprint, centred on ``sigma = pi r2 / 2`` (the top of V2).
+- Branch pipe V1 (radius ``r1``, axis ``z0``, angle from ``x0``): the centreline is
+  ``c(u) = (t, sigma) = (z0k + r2 sqrt(Q), r1 (u + gamma))``, ``Q = 1 - k^2 cos^2 u``: a wave,
+  periodic in ``sigma`` with period ``2 pi r1``, lowest at ``u = 0, pi`` (the valleys, where
+  the side above it is concave).
+
+On both sides the normal pointing away from the other pipe is the right-hand one
+(``side = -1`` of :class:`~pipescan.geometry.curves.geodesics.UnrolledParallelCurve`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from pipescan.geometry.curves.base import TWO_PI, Z0
+from pipescan.geometry.curves.geodesics import (
+    CylinderGeodesic,
+    CylinderMap,
+    UnrolledParallelCurve,
+    plane_curvature,
+)
+
+__all__ = ["UnrolledSide", "run_side", "branch_side"]
+
+FloatArray = NDArray[np.float64]
+
+
+def _q_terms(k: float, u: FloatArray) -> tuple[FloatArray, ...]:
+    """``Q = 1 - k^2 cos^2 u`` and its first three derivatives."""
+    k2 = k * k
+    return (
+        1.0 - k2 * np.cos(u) ** 2,
+        k2 * np.sin(2.0 * u),
+        2.0 * k2 * np.cos(2.0 * u),
+        -4.0 * k2 * np.sin(2.0 * u),
+    )
+
+
+@dataclass(frozen=True)
+class RunJets:
+    """``c(u) = (r1 sin u, r2 acos(k cos u))`` and its derivatives, shape (4, ..., 2)."""
+
+    r1: float
+    r2: float
+
+    def __call__(self, u: FloatArray) -> FloatArray:
+        r1, r2 = self.r1, self.r2
+        su, cu = np.sin(u), np.cos(u)
+        q, q1, q2, _ = _q_terms(r1 / r2, u)
+        a, b, c = q**-0.5, q**-1.5, q**-2.5
+        t = np.stack([r1 * su, r1 * cu, -r1 * su, -r1 * cu])
+        s = np.stack(
+            [
+                r2 * np.arccos(r1 / r2 * cu),
+                r1 * su * a,
+                r1 * (cu * a - 0.5 * su * q1 * b),
+                r1 * (-su * a - cu * q1 * b - 0.5 * su * q2 * b + 0.75 * su * q1**2 * c),
+            ]
+        )
+        return np.stack([t, s], axis=-1)
+
+
+@dataclass(frozen=True)
+class BranchJets:
+    """``c(u) = (z0k + r2 sqrt(Q), r1 (u + gamma))`` and its derivatives, shape (4, ..., 2)."""
+
+    r1: float
+    r2: float
+    z0k: float
+    gamma: float
+
+    def __call__(self, u: FloatArray) -> FloatArray:
+        r1, r2 = self.r1, self.r2
+        q, q1, q2, q3 = _q_terms(r1 / r2, u)
+        a, b, c = q**0.5, q**-0.5, q**-1.5
+        t = np.stack(
+            [
+                self.z0k + r2 * a,
+                0.5 * r2 * q1 * b,
+                r2 * (0.5 * q2 * b - 0.25 * q1**2 * c),
+                r2 * (0.5 * q3 * b - 0.75 * q1 * q2 * c + 0.375 * q1**3 * q**-2.5),
+            ]
+        )
+        zero = np.zeros_like(u)
+        s = np.stack([r1 * (u + self.gamma), np.full_like(u, r1), zero, zero])
+        return np.stack([t, s], axis=-1)
+
+
+@dataclass(frozen=True, eq=False)
+class UnrolledSide:
+    """One side of a branch weld, unrolled: its cylinder, centreline jets and normal side.
+
+    Parameters
+    ----------
+    cylinder : CylinderMap
+    jets : RunJets or BranchJets
+    period : float or None [m]
+        Period of the centreline in ``sigma`` (the branch pipe's circumference), or None.
+    sigma_centre : float [m]
+        Centre of the ``sigma`` window points are unrolled into.
+    """
+
+    cylinder: CylinderMap
+    jets: RunJets | BranchJets
+    period: float | None
+    sigma_centre: float
+
+    #: The normal away from the other pipe is the right-hand one on both sides.
+    side: float = -1.0
+
+    def normal(self, u: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Unrolled centreline points and unit normals away from the other pipe, (..., 2)."""
+        jet = self.jets(np.asarray(u, dtype=float))
+        c1 = jet[1]
+        n = self.side * np.stack([-c1[..., 1], c1[..., 0]], axis=-1)
+        return jet[0], n / np.linalg.norm(c1, axis=-1, keepdims=True)
+
+    def sweep(self, foot: float, lo: float, hi: float) -> CylinderGeodesic:
+        """The geodesic leaving the weld at ``foot`` at right angles, arc length ``lo..hi``."""
+        c, n = self.normal(foot)
+        return CylinderGeodesic(self.cylinder, c, n, lo, hi)
+
+    def parallel(self, v: float, w0: float, w1: float, nominal: float) -> UnrolledParallelCurve:
+        """The curve at distance ``v`` from the centreline, weld parameters ``[w0, w1]``."""
+        return UnrolledParallelCurve(self.cylinder, self.jets, self.side, v, w0, w1, nominal)
+
+    @cached_property
+    def focal_limit(self) -> tuple[float, float]:
+        """``(v_max, u)``: the smallest radius of curvature of the unrolled centreline on the
+        side's concave parts and where it is (``(inf, nan)`` where the side is convex)."""
+        u = np.linspace(0.0, TWO_PI, 20001)
+        bend = self.side * plane_curvature(self.jets(u))
+        i = int(np.argmax(bend))
+        if bend[i] <= 0.0:
+            return math.inf, math.nan
+        return float(1.0 / bend[i]), float(u[i])
+
+    def _wrap(self, d: FloatArray) -> FloatArray:
+        if self.period is None:
+            return d
+        p = self.period
+        return np.stack([d[..., 0], d[..., 1] - p * np.round(d[..., 1] / p)], axis=-1)
+
+    def _newton(self, q: FloatArray, u: FloatArray, cell: float) -> tuple[FloatArray, FloatArray]:
+        for _ in range(40):
+            jet = self.jets(u)
+            d = self._wrap(q - jet[0])
+            c1, c2 = jet[1], jet[2]
+            g = np.sum(d * c1, axis=-1)
+            h = np.sum(c1 * c1, axis=-1) - np.sum(d * c2, axis=-1)
+            step = np.where(h > 0.0, g / np.where(h > 0.0, h, 1.0), np.sign(g) * cell)
+            step = np.clip(step, -cell, cell)
+            u = u + step
+            if np.all(np.abs(step) <= 1e-14):
+                break
+        d = self._wrap(q - self.jets(u)[0])
+        return u, d
+
+    def coordinates(self, points: ArrayLike, guess: FloatArray) -> tuple[FloatArray, ...]:
+        """``(w, v_perp, toward)`` of surface points, shape (..., 3) (see
+        ``Weld.weld_coordinates``); ``guess`` the weld parameters of a second Newton start."""
+        p = np.asarray(points, dtype=float)
+        q = self.cylinder.unroll(p, self.sigma_centre).reshape(-1, 2)
+        grid = np.linspace(0.0, TWO_PI, 32, endpoint=False)
+        ref = self.jets(grid)[0]
+        d2 = np.sum(self._wrap(q[:, None, :] - ref[None, :, :]) ** 2, axis=-1)
+        cell = TWO_PI / 32
+        best_u, best_d = self._newton(q, grid[np.argmin(d2, axis=1)], cell)
+        alt_u, alt_d = self._newton(q, np.asarray(guess, dtype=float).reshape(-1), cell)
+        dist, alt = np.linalg.norm(best_d, axis=-1), np.linalg.norm(alt_d, axis=-1)
+        take = alt < dist
+        u = np.where(take, alt_u, best_u)
+        d = np.where(take[:, None], alt_d, best_d)
+        dist = np.minimum(dist, alt)
+        _, n = self.normal(u)
+        on = dist <= 1e-15
+        toward_q = np.where(on[:, None], -n, -d / np.where(on, 1.0, dist)[:, None])
+        toward = self.cylinder.vector(q, toward_q)
+        shape = p.shape[:-1]
+        return (
+            np.mod(u, TWO_PI).reshape(shape),
+            dist.reshape(shape),
+            toward.reshape(shape + (3,)),
+        )
+
+
+def run_side(r1: float, r2: float, z0k: float, gamma: float) -> UnrolledSide:
+    """The run pipe V2 unrolled (``sigma`` window centred on its top, ``pi r2 / 2``)."""
+    c, s = math.cos(gamma), math.sin(gamma)
+    cylinder = CylinderMap(
+        r2, np.array([0.0, 0.0, z0k]), np.array([-s, c, 0.0]), np.array([c, s, 0.0]), Z0.copy()
+    )
+    return UnrolledSide(cylinder, RunJets(r1, r2), None, 0.5 * math.pi * r2)
+
+
+def branch_side(r1: float, r2: float, z0k: float, gamma: float) -> UnrolledSide:
+    """The branch pipe V1 unrolled (``t = Z``, ``sigma = r1`` times the base-frame azimuth)."""
+    cylinder = CylinderMap(
+        r1, np.zeros(3), Z0.copy(), np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+    )
+    return UnrolledSide(cylinder, BranchJets(r1, r2, z0k, gamma), TWO_PI * r1, 0.0)
