@@ -227,7 +227,8 @@ def girth_coordinates(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Weld coordinates beside a girth weld at ``z_weld`` on a cylinder about ``z0``; ``sign``
     is ``+1`` on the side ``Z > z_weld``, ``-1`` below (used where a point is on the weld)."""
-    w = np.mod(np.arctan2(p[..., 1], p[..., 0]), 2.0 * np.pi)
+    w = np.mod(np.arctan2(p[..., 1], p[..., 0]), TWO_PI)
+    w = np.where(w >= TWO_PI, 0.0, w)
     dz = p[..., 2] - z_weld
     away = np.where(dz > 0.0, 1.0, np.where(dz < 0.0, -1.0, sign))
     return w, np.abs(dz), -away[..., None] * Z0

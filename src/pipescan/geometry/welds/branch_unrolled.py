@@ -51,54 +51,54 @@ def _q_terms(k: float, u: FloatArray) -> tuple[FloatArray, ...]:
     )
 
 
+def _turn(u: FloatArray) -> FloatArray:
+    """``u`` wrapped into ``[0, 2 pi)`` (a tiny negative ``u`` gives 0, not ``2 pi``)."""
+    w = np.mod(u, TWO_PI)
+    return np.where(w >= TWO_PI, 0.0, w)
+
+
 @dataclass(frozen=True)
 class RunJets:
-    """``c(u) = (r1 sin u, r2 acos(k cos u))`` and its derivatives, shape (4, ..., 2)."""
+    """``c(u) = (r1 sin u, r2 acos(k cos u))`` and its derivatives up to ``order`` (3 by
+    default), shape ``(order + 1,) + u.shape + (2,)``."""
 
     r1: float
     r2: float
 
-    def __call__(self, u: FloatArray) -> FloatArray:
+    def __call__(self, u: FloatArray, order: int = 3) -> FloatArray:
         r1, r2 = self.r1, self.r2
         su, cu = np.sin(u), np.cos(u)
-        q, q1, q2, _ = _q_terms(r1 / r2, u)
-        a, b, c = q**-0.5, q**-1.5, q**-2.5
-        t = np.stack([r1 * su, r1 * cu, -r1 * su, -r1 * cu])
-        s = np.stack(
-            [
-                r2 * np.arccos(r1 / r2 * cu),
-                r1 * su * a,
-                r1 * (cu * a - 0.5 * su * q1 * b),
-                r1 * (-su * a - cu * q1 * b - 0.5 * su * q2 * b + 0.75 * su * q1**2 * c),
-            ]
-        )
-        return np.stack([t, s], axis=-1)
+        t = [r1 * su, r1 * cu, -r1 * su, -r1 * cu][: order + 1]
+        s = [r2 * np.arccos(r1 / r2 * cu)]
+        if order >= 1:
+            q, q1, q2, _ = _q_terms(r1 / r2, u)
+            a, b = q**-0.5, q**-1.5
+            s += [r1 * su * a, r1 * (cu * a - 0.5 * su * q1 * b)]
+            s += [r1 * (-su * a - cu * q1 * b - 0.5 * su * q2 * b + 0.75 * su * q1**2 * q**-2.5)]
+        return np.stack([np.stack(t), np.stack(s[: order + 1])], axis=-1)
 
 
 @dataclass(frozen=True)
 class BranchJets:
-    """``c(u) = (z0k + r2 sqrt(Q), r1 (u + gamma))`` and its derivatives, shape (4, ..., 2)."""
+    """``c(u) = (z0k + r2 sqrt(Q), r1 (u + gamma))`` and its derivatives up to ``order`` (3 by
+    default), shape ``(order + 1,) + u.shape + (2,)``."""
 
     r1: float
     r2: float
     z0k: float
     gamma: float
 
-    def __call__(self, u: FloatArray) -> FloatArray:
+    def __call__(self, u: FloatArray, order: int = 3) -> FloatArray:
         r1, r2 = self.r1, self.r2
         q, q1, q2, q3 = _q_terms(r1 / r2, u)
         a, b, c = q**0.5, q**-0.5, q**-1.5
-        t = np.stack(
-            [
-                self.z0k + r2 * a,
-                0.5 * r2 * q1 * b,
-                r2 * (0.5 * q2 * b - 0.25 * q1**2 * c),
-                r2 * (0.5 * q3 * b - 0.75 * q1 * q2 * c + 0.375 * q1**3 * q**-2.5),
-            ]
-        )
+        t = [self.z0k + r2 * a]
+        if order >= 1:
+            t += [0.5 * r2 * q1 * b, r2 * (0.5 * q2 * b - 0.25 * q1**2 * c)]
+            t += [r2 * (0.5 * q3 * b - 0.75 * q1 * q2 * c + 0.375 * q1**3 * q**-2.5)]
         zero = np.zeros_like(u)
-        s = np.stack([r1 * (u + self.gamma), np.full_like(u, r1), zero, zero])
-        return np.stack([t, s], axis=-1)
+        s = [r1 * (u + self.gamma), np.full_like(u, r1), zero, zero]
+        return np.stack([np.stack(t[: order + 1]), np.stack(s[: order + 1])], axis=-1)
 
 
 @dataclass(frozen=True, eq=False)
@@ -150,50 +150,51 @@ class UnrolledSide:
             return math.inf, math.nan
         return float(1.0 / bend[i]), float(u[i])
 
-    def _wrap(self, d: FloatArray) -> FloatArray:
-        if self.period is None:
-            return d
-        p = self.period
-        return np.stack([d[..., 0], d[..., 1] - p * np.round(d[..., 1] / p)], axis=-1)
-
     def _newton(self, q: FloatArray, u: FloatArray, cell: float) -> tuple[FloatArray, FloatArray]:
+        """Newton's method on ``(q - c(u)) . c'(u) = 0`` from ``u``, steps clipped to ``cell``;
+        returns ``u`` and ``q - c(u)`` (its ``sigma`` part taken within half a period)."""
         for _ in range(40):
-            jet = self.jets(u)
-            d = self._wrap(q - jet[0])
-            c1, c2 = jet[1], jet[2]
-            g = np.sum(d * c1, axis=-1)
-            h = np.sum(c1 * c1, axis=-1) - np.sum(d * c2, axis=-1)
+            c, c1, c2 = self.jets(u, 2)
+            d = self._wrap(q - c)
+            g = np.einsum("...i,...i->...", d, c1)
+            h = np.einsum("...i,...i->...", c1, c1) - np.einsum("...i,...i->...", d, c2)
             step = np.where(h > 0.0, g / np.where(h > 0.0, h, 1.0), np.sign(g) * cell)
             step = np.clip(step, -cell, cell)
             u = u + step
-            if np.all(np.abs(step) <= 1e-14):
+            if np.max(np.abs(step), initial=0.0) <= 1e-12:
                 break
-        d = self._wrap(q - self.jets(u)[0])
-        return u, d
+        return u, self._wrap(q - self.jets(u, 0)[0])
+
+    def _wrap(self, d: FloatArray) -> FloatArray:
+        if self.period is not None:
+            d[..., 1] -= self.period * np.rint(d[..., 1] / self.period)
+        return d
 
     def coordinates(self, points: ArrayLike, guess: FloatArray) -> tuple[FloatArray, ...]:
         """``(w, v_perp, toward)`` of surface points, shape (..., 3) (see
-        ``Weld.weld_coordinates``); ``guess`` the weld parameters of a second Newton start."""
+        ``Weld.weld_coordinates``). Newton's method starts from the better of the best of 32
+        weld parameters and ``guess`` (the weld parameters of the points' own azimuths)."""
         p = np.asarray(points, dtype=float)
         q = self.cylinder.unroll(p, self.sigma_centre).reshape(-1, 2)
         grid = np.linspace(0.0, TWO_PI, 32, endpoint=False)
-        ref = self.jets(grid)[0]
-        d2 = np.sum(self._wrap(q[:, None, :] - ref[None, :, :]) ** 2, axis=-1)
-        cell = TWO_PI / 32
-        best_u, best_d = self._newton(q, grid[np.argmin(d2, axis=1)], cell)
-        alt_u, alt_d = self._newton(q, np.asarray(guess, dtype=float).reshape(-1), cell)
-        dist, alt = np.linalg.norm(best_d, axis=-1), np.linalg.norm(alt_d, axis=-1)
-        take = alt < dist
-        u = np.where(take, alt_u, best_u)
-        d = np.where(take[:, None], alt_d, best_d)
-        dist = np.minimum(dist, alt)
+        ref = self.jets(grid, 0)[0]
+        ds = q[:, 1:2] - ref[:, 1]
+        if self.period is not None:
+            ds -= self.period * np.rint(ds / self.period)
+        d2 = (q[:, 0:1] - ref[:, 0]) ** 2 + ds**2
+        start = grid[np.argmin(d2, axis=1)]
+        guess = np.asarray(guess, dtype=float).reshape(-1)
+        near = self._wrap(q - self.jets(guess, 0)[0])
+        start = np.where(np.sum(near**2, axis=-1) < np.min(d2, axis=1), guess, start)
+        u, d = self._newton(q, start, TWO_PI / 32)
+        dist = np.linalg.norm(d, axis=-1)
         _, n = self.normal(u)
         on = dist <= 1e-15
         toward_q = np.where(on[:, None], -n, -d / np.where(on, 1.0, dist)[:, None])
         toward = self.cylinder.vector(q, toward_q)
         shape = p.shape[:-1]
         return (
-            np.mod(u, TWO_PI).reshape(shape),
+            _turn(u).reshape(shape),
             dist.reshape(shape),
             toward.reshape(shape + (3,)),
         )

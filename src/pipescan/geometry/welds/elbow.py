@@ -229,6 +229,7 @@ class ElbowWeld(Weld):
         alpha = np.arctan2(q @ t.e3, np.hypot(x, y) - t.bend_radius)
         ring = t.bend_radius + t.tube_radius * np.cos(alpha)
         w = np.mod(alpha - self.alpha_shift, TWO_PI)
+        w = np.where(w >= TWO_PI, 0.0, w)
         circ = -np.sin(theta)[..., None] * t.e1 + np.cos(theta)[..., None] * t.e2
         away = np.where(theta >= 0.0, 1.0, -1.0)[..., None]
         return w, ring * np.abs(theta), -away * circ
