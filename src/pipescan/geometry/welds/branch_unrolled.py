@@ -170,22 +170,33 @@ class UnrolledSide:
             d[..., 1] -= self.period * np.rint(d[..., 1] / self.period)
         return d
 
+    def _grid_start(self, q: FloatArray, n: int = 32) -> tuple[FloatArray, FloatArray]:
+        """The best of ``n`` weld parameters for each unrolled point and its squared distance
+        (in blocks of points, so that the temporaries stay small)."""
+        grid = np.linspace(0.0, TWO_PI, n, endpoint=False)
+        ref = self.jets(grid, 0)[0]
+        start, best = np.empty(q.shape[0]), np.empty(q.shape[0])
+        for i in range(0, q.shape[0], 4096):
+            block = q[i : i + 4096]
+            ds = block[:, 1:2] - ref[:, 1]
+            if self.period is not None:
+                ds -= self.period * np.rint(ds * (1.0 / self.period))
+            d2 = (block[:, 0:1] - ref[:, 0]) ** 2 + ds * ds
+            k = np.argmin(d2, axis=1)
+            start[i : i + 4096] = grid[k]
+            best[i : i + 4096] = d2[np.arange(k.size), k]
+        return start, best
+
     def coordinates(self, points: ArrayLike, guess: FloatArray) -> tuple[FloatArray, ...]:
         """``(w, v_perp, toward)`` of surface points, shape (..., 3) (see
         ``Weld.weld_coordinates``). Newton's method starts from the better of the best of 32
         weld parameters and ``guess`` (the weld parameters of the points' own azimuths)."""
         p = np.asarray(points, dtype=float)
         q = self.cylinder.unroll(p, self.sigma_centre).reshape(-1, 2)
-        grid = np.linspace(0.0, TWO_PI, 32, endpoint=False)
-        ref = self.jets(grid, 0)[0]
-        ds = q[:, 1:2] - ref[:, 1]
-        if self.period is not None:
-            ds -= self.period * np.rint(ds / self.period)
-        d2 = (q[:, 0:1] - ref[:, 0]) ** 2 + ds**2
-        start = grid[np.argmin(d2, axis=1)]
+        start, best = self._grid_start(q)
         guess = np.asarray(guess, dtype=float).reshape(-1)
         near = self._wrap(q - self.jets(guess, 0)[0])
-        start = np.where(np.sum(near**2, axis=-1) < np.min(d2, axis=1), guess, start)
+        start = np.where(np.sum(near**2, axis=-1) < best, guess, start)
         u, d = self._newton(q, start, TWO_PI / 32)
         dist = np.linalg.norm(d, axis=-1)
         _, n = self.normal(u)
