@@ -2,7 +2,9 @@
 
 Each picture has its module (:mod:`~pipescan.plotting.scene`, :mod:`~pipescan.plotting.joints`,
 :mod:`~pipescan.plotting.margins`, :mod:`~pipescan.plotting.spacing`); this one writes them
-all and re-exports their builders. matplotlib is imported inside the functions (figures on
+all and re-exports their builders, and those of the coverage pictures
+(:mod:`~pipescan.plotting.coverage_map`, :mod:`~pipescan.plotting.cross_section`), which take a
+plan's coverage result rather than the plan. matplotlib is imported inside the functions (figures on
 their own Agg canvas, outside pyplot), so importing this module costs nothing. Every file is
 written atomically.
 """
@@ -15,6 +17,8 @@ from typing import TYPE_CHECKING
 
 from pipescan.errors import InputError
 from pipescan.plotting.canvas import new_figure, paused_gc, save_figure
+from pipescan.plotting.coverage_map import coverage_map_figure, write_coverage_map
+from pipescan.plotting.cross_section import cross_section_figure, write_cross_section
 from pipescan.plotting.joints import joints_figure
 from pipescan.plotting.kinds import KIND_COLOURS
 from pipescan.plotting.margins import margins_figure
@@ -27,6 +31,8 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = [
     "KIND_COLOURS",
     "SCENE_POSES",
+    "coverage_map_figure",
+    "cross_section_figure",
     "joints_figure",
     "margins_figure",
     "new_figure",
@@ -34,6 +40,8 @@ __all__ = [
     "save_figure",
     "scene_figure",
     "spacing_figure",
+    "write_coverage_map",
+    "write_cross_section",
     "write_plan_figures",
 ]
 
