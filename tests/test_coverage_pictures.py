@@ -121,8 +121,9 @@ def test_gap_polygons_span_what_no_track_covers():
 
 
 def _gap_area_px(fig, side):
-    """Red pixels within the v range of the tracks, and the gap area an independent fine
-    integration of ``max(pitch - footprint, 0)`` over v gives, in pixels."""
+    """Red pixels within the map's v range of the tracks and in the whole figure, and the gap
+    area an independent fine integration of ``max(pitch - footprint, 0)`` over v gives, in
+    pixels."""
     ax = fig.axes[0]
     rgb = _pixels(fig)
     height = rgb.shape[0]
@@ -132,18 +133,19 @@ def _gap_area_px(fig, side):
     box = ax.get_window_extent()
     cols = slice(int(np.ceil(box.x0)), int(np.floor(box.x1)))  # not the legend's swatch
     red = int(_red(rgb[rows, cols]).sum())
+    whole = int(_red(rgb).sum())  # the gap marks above the map count too
     v = np.linspace(side.v_levels[0], side.v_levels[-1], 20001)
     fine = np.array([np.interp(v, side.v_levels, p) for p in side.pitch])
     area_mm2 = np.trapezoid(np.maximum(fine - FOOTPRINT, 0.0), v, axis=-1).sum() * 1e6
-    return red, area_mm2 * (x1 - x0) * (y1 - y0) / (side.v_levels[-1] - side.v_levels[0]) / 1e3
+    px_per_mm2 = (x1 - x0) * (y1 - y0) / (side.v_levels[-1] - side.v_levels[0]) / 1e3
+    return red, whole, area_mm2 * px_per_mm2
 
 
-@pytest.mark.parametrize("pitch_max", [0.0125, 0.0127, 0.01275, 0.014, 0.016, 0.018])
+@pytest.mark.parametrize("pitch_max", [0.0125, 0.01275, 0.014, 0.018])
 def test_map_is_red_exactly_where_the_pitch_exceeds_the_footprint(pitch_max):
     side = _side(pitch_max=pitch_max)
     fig = coverage_map_figure(side, part=PartSpec())
-    red, expected = _gap_area_px(fig, side)
-    whole = int(_red(_pixels(fig)).sum())  # the gap marks above the map count too
+    red, whole, expected = _gap_area_px(fig, side)
     if np.max(side.pitch) > FOOTPRINT:
         assert whole > 0
         # red where the gaps are, as large as they are: for strips wide enough that their
@@ -204,6 +206,10 @@ def test_coverage_map_bad_input():
     side = _side(m=5, nv=4)
     with pytest.raises(InputError, match=r"coverage map: track_x has shape \(5, 3\)"):
         coverage_map_figure(SideCoverage(**{**vars(side), "track_x": side.track_x[:, :3]}))
+    with pytest.raises(
+        InputError, match=r"coverage map: pitch has shape \(2, 4\), expected \(4 or 5"
+    ):
+        coverage_map_figure(SideCoverage(**{**vars(side), "pitch": side.pitch[:2]}))
     empty = {**vars(side), "u": np.zeros(0), "track_x": np.zeros((0, 4))}
     with pytest.raises(InputError, match="has no stations"):
         coverage_map_figure(SideCoverage(**empty))

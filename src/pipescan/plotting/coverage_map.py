@@ -225,6 +225,10 @@ def _check(side: SideCoverage) -> None:
     if nv and (x.ndim != 2 or x.shape != (side.stations, nv)):
         raise InputError(f"coverage map: track_x has shape {x.shape}, expected "
                          f"({side.stations}, {nv}) (stations, v levels)")  # fmt: skip
+    p = np.asarray(side.pitch)
+    if nv and (p.ndim != 2 or p.shape[1] != nv or p.shape[0] not in (x.shape[0] - 1, x.shape[0])):
+        raise InputError(f"coverage map: pitch has shape {p.shape}, expected ({side.stations - 1}"
+                         f" or {side.stations}, {nv}) (adjacent pairs, v levels)")  # fmt: skip
 
 
 def coverage_map_figure(side: SideCoverage, *, part: PartSpec | None = None) -> Figure:
