@@ -13,9 +13,13 @@ from pipescan.planning.checks import REPORT_SCHEMA, Violation, jsonable
 from pipescan.planning.planner import plan_scan
 from pipescan.planning.segments import SegmentKind
 
+#: Explicit scan lengths (the scan keys default to "auto", which the path builder refuses).
+LENGTHS = {"offset": 0.01, "sweep_length": 0.10, "spacing": 0.03}
+
 BASE = {
     "weld": {"type": "circumferential"},
-    "scan": {"span": 0.2, "sweep_length": 0.03, "pattern": "meander"},
+    "scan": {"span": 0.2, "sweep_length": 0.03, "pattern": "meander", "offset": 0.01,
+             "spacing": 0.03},
 }
 
 
@@ -216,7 +220,7 @@ def test_a_home_posture_inside_the_pipe_is_flagged_as_a_clearance_violation():
     cfg = config_from_dict(
         {
             "weld": {"type": "circumferential"},
-            "scan": {"pattern": "simple", "span": 0.3, "start_angle": 1.0},
+            "scan": {"pattern": "simple", "span": 0.3, "start_angle": 1.0, "offset": 0.01},
             "motion": {"home": [0.0, math.pi + 0.2, 0.30, -0.2], "sample_time": 0.01},
         }
     )
@@ -240,7 +244,7 @@ def test_default_plans_keep_clear_of_the_pipes():
     from pipescan.planning.planner import plan_scan
 
     for weld in ("circumferential", "elbow", "branch"):
-        plan = plan_scan(config_from_dict({"weld": {"type": weld}, "scan": {"span": 1.0},
+        plan = plan_scan(config_from_dict({"weld": {"type": weld}, "scan": {"span": 1.0, **LENGTHS},
                                            "motion": {"sample_time": 0.02}}))  # fmt: skip
         assert plan.report.ok, plan.report.violations
         # the moves end at the stand-off pose, 20 mm off the surface (the last sample of a

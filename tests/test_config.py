@@ -37,6 +37,10 @@ sweep_length = 0.03
 
 
 def _toml(weld="circumferential", weld_keys="", scan_keys="", extra="", span=0.1):
+    # numeric lengths unless the case gives its own (the keys default to "auto")
+    for key, value in (("offset", 0.01), ("spacing", 0.03)):
+        if f"{key} =" not in scan_keys:
+            scan_keys += f"\n{key} = {value}"
     return SMALL.format(weld=weld, weld_keys=weld_keys, scan_keys=scan_keys, extra=extra,
                         span=span)  # fmt: skip
 
@@ -192,8 +196,10 @@ def test_builtin_default_is_the_paper_branch_weld_meandering_on_the_run_pipe():
     assert (cfg.weld.r1, cfg.weld.r2, cfg.weld.z0k, cfg.weld.gamma) == (0.30, 0.35, -0.80, 0.0)
     assert cfg.scan.pattern is Pattern.MEANDER and cfg.side is Side.RUN
     assert cfg.scan.spacing == 0.03 and cfg.scan.resolution == 0.006
-    # the shipped default file states the model defaults: only weld.type is needed
-    assert config_from_dict({"weld": {"type": "branch"}}).tables == cfg.tables
+    # the shipped default file states the model defaults (only weld.type is needed), but for
+    # the scan lengths, which it gives as numbers while the model's are "auto"
+    lengths = {"offset": 0.01, "sweep_length": 0.10, "spacing": 0.03}
+    assert config_from_dict({"weld": {"type": "branch"}, "scan": lengths}).tables == cfg.tables
 
 
 def test_every_key_has_a_default_except_weld_type():
@@ -262,16 +268,17 @@ def _cfg(**tables):
 
 DICT_CATALOGUE = [
     ("not a table of tables", ["weld"], r"^the config must be a table of tables, got \['weld'\]$"),
-    ("unknown table", _cfg(probe={}),
-     r"^probe: unknown key \(valid: design, limits, weld, scan, motion, checks\)$"),
+    ("unknown table", _cfg(prob={}),
+     r"^prob: unknown key \(valid: design, limits, weld, part, probe, scan, motion, checks\)$"),
     ("unknown key", _cfg(motion={"sped": 1}),
      r"^motion\.sped: unknown key \(valid: speed, acceleration, jerk, sample_time, home\)$"),
     ("unknown scan key lists every scan key", _cfg(scan={"L": 1}),
-     r"^scan\.L: unknown key \(valid: pattern, side, offset, sweep_length, spacing, resolution, "
-     r"start_angle, span, spacing_mode, standoff, arc_length_method\)$"),
+     r"^scan\.L: unknown key \(valid: pattern, side, offset, sweep_length, spacing, overlap, "
+     r"resolution, start_angle, span, spacing_mode, standoff, arc_length_method, "
+     r"sweep_geometry\)$"),
     ("unknown checks key", _cfg(checks={"min_d2": 1}),
      r"^checks\.min_d2: unknown key \(valid: min_d3, min_rho, tilt_limit_deg, "
-     r"max_spacing_error\)$"),
+     r"max_spacing_error, min_overlap, min_volume_coverage, max_skew_error_deg\)$"),
     ("table not a table", _cfg(scan=[1, 2]), r"^scan = \[1, 2\]: must be a table$"),
     ("a huge unknown key", _cfg(scan={"x" * 10**5: 1}), r"^scan\.x{35}\[\.\.\.\]: unknown key"),
     ("a huge unknown table", _cfg(**{"t" * 10**5: {}}), r"^t{35}\[\.\.\.\]: unknown key"),
@@ -283,7 +290,7 @@ DICT_CATALOGUE = [
     ("list for a number", _cfg(checks={"min_d3": [0.1]}),
      r"^checks\.min_d3 = \[0\.1\]: must be a number$"),
     ("bool for a number", _cfg(scan={"offset": False}),
-     r"^scan\.offset = false: must be a number$"),
+     r'^scan\.offset = false: must be a number or "auto"$'),
     ("bool in a list", _cfg(limits={"jerk": [1, 1, True, 1]}),
      r"^limits\.jerk\[2\] = true: must be a number$"),
     ("too short a list", _cfg(motion={"home": [0, 3, 0.3]}),
@@ -320,7 +327,8 @@ DICT_CATALOGUE = [
      r"^checks\.tilt_limit_deg = 90: must be > 0 and < 90 deg$"),
     ("out of range in motion", _cfg(motion={"sample_time": -1}),
      r"^motion\.sample_time = -1: must be > 0 s$"),
-    ("taylor with N > d", _cfg(scan={"arc_length_method": "taylor", "resolution": 0.05}),
+    ("taylor with N > d",
+     _cfg(scan={"arc_length_method": "taylor", "resolution": 0.05, "spacing": 0.03}),
      r"^scan\.resolution = 0\.05: must not exceed the spacing d = 0\.03 m with the taylor "
      r"method$"),
     ("home outside the limits", _cfg(motion={"home": [0, 3, 0.3, 2.7]}),
@@ -336,7 +344,7 @@ def test_bad_config_dict_is_one_config_error_line(label, data, match):
     with pytest.raises(ConfigError, match=match) as info:
         config_from_dict(data)
     assert "\n" not in str(info.value)
-    assert len(str(info.value)) < 200
+    assert len(str(info.value)) < 300  # the longest: the list of the scan keys
 
 
 def test_config_error_key_and_index():
@@ -449,7 +457,8 @@ def ring_weld(monkeypatch):
 
 def test_a_registered_weld_type_loads_with_its_keys(ring_weld):
     cfg = config_from_dict({"weld": {"type": "ring", "radius": 0.25, "cap_width": 0.03},
-                            "scan": {"span": 0.1, "sweep_length": 0.03}})  # fmt: skip
+                            "scan": {"span": 0.1, "sweep_length": 0.03, "offset": 0.01,
+                                     "spacing": 0.03}})  # fmt: skip
     assert type(cfg.weld) is ring_weld
     assert (cfg.weld.radius, cfg.weld.z_weld, cfg.weld.cap_width) == (0.25, -0.4, 0.03)
     assert cfg.tables["weld"] == {"type": "ring", "radius": 0.25, "z_weld": -0.4, "cap_width": 0.03}
@@ -494,6 +503,7 @@ def test_a_config_of_only_the_weld_type_takes_the_dataclass_defaults(weld):
     from pipescan.geometry.welds import WELD_TYPES
     from pipescan.kinematics import DEFAULT_HOME, Design, JointLimits
     from pipescan.planning.checks_spec import ChecksSpec
+    from pipescan.planning.coverage.part import PartSpec, ProbeSpec
     from pipescan.planning.motion_spec import MotionSpec
     from pipescan.planning.scan_spec import ScanSpec
 
@@ -503,7 +513,13 @@ def test_a_config_of_only_the_weld_type_takes_the_dataclass_defaults(weld):
     assert cfg.scan == ScanSpec(side=cfg.weld.sides[0])
     assert cfg.motion == MotionSpec() and cfg.motion.home == DEFAULT_HOME
     assert cfg.checks == ChecksSpec()
-    assert cfg.tables["scan"]["sweep_length"] == 0.10
+    assert cfg.part == PartSpec() and cfg.probe == ProbeSpec()
+    assert cfg.tables["scan"]["sweep_length"] == "auto"
+    assert cfg.tables["probe"] == {"footprint": 0.0127, "angles_deg": [60.0], "skew_deg": "auto",
+                                   "wedge_length": 0.030, "wedge_width": 0.020,
+                                   "index_to_front": 0.010}  # fmt: skip
+    for f in fields(PartSpec):
+        assert cfg.tables["part"][f.name] == f.default
     for f in fields(ChecksSpec):
         assert cfg.tables["checks"][f.name] == f.default
 

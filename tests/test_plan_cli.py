@@ -21,6 +21,8 @@ type = "branch"
 [scan]
 span = 0.15
 sweep_length = 0.03
+offset = 0.01
+spacing = 0.03
 {scan}
 [checks]
 {checks}
@@ -96,7 +98,7 @@ def test_plan_writes_pictures_and_animation_on_request(tmp_path, capsys, monkeyp
     monkeypatch.setattr(animation, "write_animation", fake_animation)
     cfg = tmp_path / "tiny.toml"
     cfg.write_text(
-        '[weld]\ntype = "circumferential"\n[scan]\npattern = "simple"\nspan = 0.05\n'
+        '[weld]\ntype = "circumferential"\n[scan]\npattern = "simple"\nspan = 0.05\noffset = 0.01\n'
         "[motion]\nsample_time = 0.05\n"
     )
     out = tmp_path / "out"
@@ -334,7 +336,8 @@ def test_sigterm_leaves_no_staging_directory_and_no_plan(tmp_path):
     import time
 
     cfg = tmp_path / "long.toml"
-    cfg.write_text('[weld]\ntype = "branch"\n[motion]\nsample_time = 0.001\n')
+    cfg.write_text('[weld]\ntype = "branch"\n[scan]\noffset = 0.01\nsweep_length = 0.10\n'
+                   'spacing = 0.03\n[motion]\nsample_time = 0.001\n')
     proc = subprocess.Popen(
         [sys.executable, "-m", "pipescan", "plan", str(cfg), "--no-plots", "-o",
          str(tmp_path / "out")],

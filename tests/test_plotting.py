@@ -27,6 +27,9 @@ from pipescan.plotting.plan import (
     write_plan_figures,
 )
 
+#: Explicit scan lengths (the scan keys default to "auto", which the path builder refuses).
+LENGTHS = {"offset": 0.01, "sweep_length": 0.10, "spacing": 0.03}
+
 # Figure sizes in inches at 110 dpi (plotting.plan._DPI)
 _SIZES = {
     "scene.png": (1650, 880),
@@ -37,7 +40,7 @@ _SIZES = {
 
 
 def _small(weld: dict, scan: dict) -> dict:
-    return {"weld": weld, "scan": scan, "motion": {"sample_time": 0.05}}
+    return {"weld": weld, "scan": {**LENGTHS, **scan}, "motion": {"sample_time": 0.05}}
 
 
 @pytest.fixture(scope="module")
@@ -280,7 +283,7 @@ def test_pictures_leave_pyplot_and_the_backend_alone(tmp_path):
         "from pipescan import config_from_dict, plan_scan\n"
         "from pipescan.plotting.plan import write_plan_figures\n"
         "plan = plan_scan(config_from_dict({'weld': {'type': 'circumferential'},"
-        " 'scan': {'span': 0.2}, 'motion': {'sample_time': 0.05}}))\n"
+        f" 'scan': {{'span': 0.2, **{LENGTHS!r}}}, 'motion': {{'sample_time': 0.05}}}}))\n"
         f"paths = write_plan_figures(plan, {str(tmp_path)!r})\n"
         "assert paths, paths\n"
         "assert matplotlib.get_backend() == 'svg', matplotlib.get_backend()\n"
@@ -293,7 +296,8 @@ def test_pictures_leave_pyplot_and_the_backend_alone(tmp_path):
 @pytest.fixture(scope="module")
 def fine_plan():
     """A short meander sampled at 1 ms: more samples than the plots have pixel columns."""
-    cfg = {"weld": {"type": "branch"}, "scan": {"span": 0.2}, "motion": {"sample_time": 0.001}}
+    cfg = {"weld": {"type": "branch"}, "scan": {"span": 0.2, **LENGTHS},
+           "motion": {"sample_time": 0.001}}
     return plan_scan(config_from_dict(cfg))
 
 

@@ -36,6 +36,12 @@ from pipescan.planning.scan_spec import Pattern, ScanSpec
 from pipescan.planning.segments import SegmentKind
 
 
+def _spec(**kwargs) -> ScanSpec:
+    """A ScanSpec with numeric lengths (the fields default to "auto", which build_scan refuses):
+    offset 0.01, sweep length 0.10 and spacing 0.03 m unless given."""
+    return ScanSpec(**{"offset": 0.01, "sweep_length": 0.10, "spacing": 0.03, **kwargs})
+
+
 def spline_tol(weld, side) -> float:
     return 1e-6 if isinstance(weld, BranchWeld) and side is Side.RUN else 1e-9
 
@@ -136,7 +142,7 @@ def test_every_weld_side_and_pattern(case, pattern):
 
 def test_default_branch_meander_on_the_run_pipe():
     weld = BranchWeld()
-    path = build_scan(weld, ScanSpec())
+    path = build_scan(weld, _spec())
     assert path.side is Side.RUN
     check_path(path, n_checked=10)
     # A full turn with FIXED spacing: the feet stop short of the first one; the last gap
@@ -152,7 +158,7 @@ def test_default_branch_meander_on_the_run_pipe():
 
 def test_even_spacing_divides_the_turn():
     weld = BranchWeld()
-    path = build_scan(weld, ScanSpec(spacing_mode=SpacingMode.EVEN, spacing=0.07, side=Side.BRANCH))
+    path = build_scan(weld, _spec(spacing_mode=SpacingMode.EVEN, spacing=0.07, side=Side.BRANCH))
     perimeter = weld_length(weld, 0.0, 2 * np.pi)
     n = math.ceil(perimeter / 0.07)
     assert path.feet.size == n  # the closing foot (= the first) is not swept twice
@@ -175,7 +181,7 @@ def test_even_spacing_divides_the_turn():
 @pytest.mark.parametrize("pattern", list(Pattern), ids=lambda p: p.value)
 def test_partial_span_from_a_start_angle(weld, start, span, pattern):
     for side in weld.sides:
-        spec = ScanSpec(pattern=pattern, side=side, start_angle=start, span=span, spacing=0.04)
+        spec = _spec(pattern=pattern, side=side, start_angle=start, span=span, spacing=0.04)
         path = build_scan(weld, spec)
         check_path(path, n_checked=4)
         if pattern is Pattern.SIMPLE:
@@ -189,7 +195,7 @@ def test_partial_span_from_a_start_angle(weld, start, span, pattern):
 
 def test_simple_full_turn_is_exactly_one_turn():
     weld = BranchWeld()
-    path = build_scan(weld, ScanSpec(pattern=Pattern.SIMPLE, start_angle=0.3, offset=0.02))
+    path = build_scan(weld, _spec(pattern=Pattern.SIMPLE, start_angle=0.3, offset=0.02))
     assert np.allclose(path.start_point, path.end_point, atol=1e-9)
     a, b = path.segments[0].curve.interval
     assert b - a == pytest.approx(2 * np.pi, abs=1e-15)
@@ -199,15 +205,15 @@ def test_simple_full_turn_is_exactly_one_turn():
 
 def test_start_point_is_the_foot_at_the_start_angle():
     weld = CircumferentialWeld()
-    path = build_scan(weld, ScanSpec(side=Side.BELOW, start_angle=0.7, offset=0.0))
+    path = build_scan(weld, _spec(side=Side.BELOW, start_angle=0.7, offset=0.0))
     assert np.allclose(path.start_point, weld_point(weld, np.array(0.7)), atol=1e-15)
 
 
 @pytest.mark.parametrize("method", [ArcLengthMethod.TAYLOR, ArcLengthMethod.EQUIDISTANT])
 def test_approximate_methods(method):
     weld = BranchWeld()
-    exact = build_scan(weld, ScanSpec(side=Side.BRANCH))
-    approx = build_scan(weld, ScanSpec(side=Side.BRANCH, method=method))
+    exact = build_scan(weld, _spec(side=Side.BRANCH))
+    approx = build_scan(weld, _spec(side=Side.BRANCH, method=method))
     check_path(approx, n_checked=4)
     n = min(exact.feet.size, approx.feet.size)
     assert np.max(np.abs(exact.feet[:n] - approx.feet[:n])) > 1e-7
@@ -216,7 +222,7 @@ def test_approximate_methods(method):
 
 
 def test_single_foot_meander():
-    path = build_scan(LongitudinalWeld(), ScanSpec(spacing=0.5))
+    path = build_scan(LongitudinalWeld(), _spec(spacing=0.5))
     assert [s.kind for s in path.segments] == [SegmentKind.SWEEP]
     check_path(path)
 
@@ -266,18 +272,18 @@ def test_single_foot_meander():
 )
 def test_bad_scan_for_the_weld(weld, kwargs, key, rule):
     with pytest.raises(ParameterError, match=key.replace(".", r"\.") + ".*" + rule) as info:
-        build_scan(weld, ScanSpec(**kwargs))
+        build_scan(weld, _spec(**kwargs))
     assert (info.value.owner, info.value.parameter) == tuple(key.split("."))
 
 
 def test_run_side_sweep_near_the_side_only_where_the_section_is_long():
     """Near cos u = 0 the section is long: a long sweep is fine on a short span there."""
     weld = BranchWeld()
-    spec = ScanSpec(sweep_length=0.3, start_angle=np.pi / 2 - 0.05, span=0.1, spacing=0.01)
+    spec = _spec(sweep_length=0.3, start_angle=np.pi / 2 - 0.05, span=0.1, spacing=0.01)
     path = build_scan(weld, spec)
     check_path(path, n_checked=3)
     with pytest.raises(ParameterError, match=r"ScanSpec\.sweep_length"):
-        build_scan(weld, ScanSpec(sweep_length=0.3))
+        build_scan(weld, _spec(sweep_length=0.3))
 
 
 PROPERTY_CASES = [

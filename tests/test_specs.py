@@ -76,9 +76,10 @@ def test_scan_spec_stores_floats():
     assert all(type(v) is float for v in values)
 
 
-def test_scan_spec_default_sweep_length_is_the_documented_one():
-    # the config and docs/config.md have said 0.100 m; the dataclass said 0.05 m
-    assert ScanSpec().sweep_length == 0.10
+def test_scan_spec_lengths_default_to_auto():
+    spec = ScanSpec()
+    assert (spec.offset, spec.sweep_length, spec.spacing) == ("auto", "auto", "auto")
+    assert spec.overlap == 0.10 and spec.sweep_geometry.value == "normal"
 
 
 @pytest.mark.parametrize(

@@ -21,7 +21,8 @@ from pipescan.planning.trajectory import collect_trajectory
 
 @functools.cache
 def _config(weld="branch"):
-    return config_from_dict({"weld": {"type": weld}, "scan": {"span": 0.15, "sweep_length": 0.03},
+    return config_from_dict({"weld": {"type": weld}, "scan": {"span": 0.15, "sweep_length": 0.03,
+                                                             "offset": 0.01, "spacing": 0.03},
                              "motion": {"sample_time": 0.01}})  # fmt: skip
 
 

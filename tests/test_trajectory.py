@@ -36,6 +36,9 @@ CASES = [(w, side, pat) for w, ss in SIDES.items() for side in ss for pat in ("s
 SPEED, ACCEL, JERK, TS = 0.03, 0.2, 1.5, 0.01
 OFFSET, SWEEP = 0.01, 0.03
 
+#: Explicit scan lengths (the scan keys default to "auto", which the path builder refuses).
+LENGTHS = {"offset": 0.01, "sweep_length": 0.10, "spacing": 0.03}
+
 
 @functools.cache
 def planned(weld: str, side: str, pattern: str):
@@ -349,6 +352,7 @@ def test_random_scans_fk_and_surface(weld, start, span, offset, pattern):
                 "span": span,
                 "offset": offset,
                 "sweep_length": 0.03,
+                "spacing": 0.03,
             },
             "motion": {"sample_time": 0.02},
         }  # fmt: skip
@@ -397,7 +401,7 @@ def test_full_turn_from_any_start_keeps_theta1_inside_its_limits(start):
     cfg = config_from_dict(
         {
             "weld": {"type": "circumferential"},
-            "scan": {"pattern": "simple", "start_angle": start},
+            "scan": {"pattern": "simple", "start_angle": start, "offset": 0.01},
             "motion": {"sample_time": 0.02},
         }
     )
@@ -509,7 +513,7 @@ def test_approach_and_retract_stay_clear_of_the_pipes(side):
     """The joint-space moves turn theta1 in the parked posture and change the posture at a fixed
     azimuth, so the probe never passes through the run pipe (a straight joint-space move
     from the end of a full turn back to home swept it 9 cm into the run pipe)."""
-    cfg = config_from_dict({"weld": {"type": "branch"}, "scan": {"side": side},
+    cfg = config_from_dict({"weld": {"type": "branch"}, "scan": {"side": side, **LENGTHS},
                             "motion": {"sample_time": 0.02}})  # fmt: skip
     plan = plan_scan(cfg)
     tr = plan.trajectory

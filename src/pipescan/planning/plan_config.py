@@ -9,6 +9,7 @@ from pipescan.errors import ParameterError
 from pipescan.geometry.welds import Side, Weld
 from pipescan.kinematics import Manipulator
 from pipescan.planning.checks_spec import ChecksSpec
+from pipescan.planning.coverage.part import PartSpec, ProbeSpec
 from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.scan_spec import ScanSpec
 
@@ -34,9 +35,13 @@ class PlanConfig:
     motion : MotionSpec
         Path limits, sample time, home and stand-off.
     checks : ChecksSpec
+    part : PartSpec
+        The wall, the weld joint and its heat-affected zone (what the coverage model needs).
+    probe : ProbeSpec
+        The probe and its wedge.
     tables : mapping of str to mapping
         The inputs as used, for the report: every parameter by table and key, defaults filled
-        in (``design, limits, weld, scan, motion, checks``).
+        in (``design, limits, weld, part, probe, scan, motion, checks``).
     source : str
         Where the config came from (a path, or ``"<built-in default>"``).
 
@@ -52,6 +57,8 @@ class PlanConfig:
     scan: ScanSpec
     motion: MotionSpec
     checks: ChecksSpec
+    part: PartSpec = field(default_factory=PartSpec)
+    probe: ProbeSpec = field(default_factory=ProbeSpec)
     tables: Mapping[str, Mapping[str, TableValue]] = field(default_factory=dict)
     source: str = "<config>"
 

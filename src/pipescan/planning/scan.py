@@ -42,6 +42,7 @@ from pipescan.errors import InputError, ParameterError
 from pipescan.geometry.arclength import ArcLengthMethod, Spacing, spacing_parameters
 from pipescan.geometry.curves import Curve
 from pipescan.geometry.welds import Side, Weld
+from pipescan.planning.coverage.part import AUTO
 from pipescan.planning.scan_spec import Pattern, ScanSpec
 from pipescan.planning.segments import PathSegment, SegmentKind
 
@@ -153,9 +154,20 @@ def segment_length(curve: Curve) -> float:
 # --------------------------------------------------------------------------------------------
 
 
+def _check_numeric(spec: ScanSpec) -> None:
+    """An InputError (a ParameterError on the field) if a length the pattern uses is still
+    ``"auto"``."""
+    used = ("offset",) if spec.pattern is Pattern.SIMPLE else ("offset", "sweep_length", "spacing")
+    for name in used:
+        if getattr(spec, name) == AUTO:
+            rule = "resolve auto values first (the scan path is built from numbers)"
+            raise ParameterError("ScanSpec", name, AUTO, rule)
+
+
 def _resolve(weld: Weld, spec: ScanSpec) -> tuple[Side, float, float, bool]:
     """Side, start, span and whether the span is a full closed turn; ParameterError on the
     ScanSpec field at fault if the weld cannot take them."""
+    _check_numeric(spec)
     side = spec.side if spec.side is not None else weld.sides[0]
     side = weld.check_side(side)
     start = spec.start_angle if spec.start_angle is not None else weld.default_start
@@ -177,7 +189,7 @@ def _resolve(weld: Weld, spec: ScanSpec) -> tuple[Side, float, float, bool]:
 
 
 def _simple(weld: Weld, spec: ScanSpec, side: Side, start: float, span: float) -> ScanPath:
-    c = spec.offset
+    c = float(spec.offset)
     weld.check_extent(side, c, start, start + span, "offset")
     curve = weld.offset_curve(side, c, start, start + span)
     segment = PathSegment(
@@ -203,7 +215,7 @@ def _spacing(weld: Weld, spec: ScanSpec, start: float, span: float) -> Spacing:
     try:
         return spacing_parameters(
             weld.centreline,
-            spec.spacing,
+            float(spec.spacing),
             u_start=start,
             span=span,
             mode=spec.spacing_mode,
@@ -220,7 +232,7 @@ def _spacing(weld: Weld, spec: ScanSpec, start: float, span: float) -> Spacing:
 def _meander(
     weld: Weld, spec: ScanSpec, side: Side, start: float, span: float, full_turn: bool
 ) -> ScanPath:
-    c, length = spec.offset, spec.sweep_length
+    c, length = float(spec.offset), float(spec.sweep_length)
     far = c + length
     weld.check_extent(side, c, start, start + span, "offset")
     try:
@@ -291,6 +303,10 @@ def build_scan(weld: Weld, spec: ScanSpec) -> ScanPath:
 
     Raises
     ------
+    InputError
+        A length the pattern uses (``offset``; for a meander also ``sweep_length`` and
+        ``spacing``) is still ``"auto"``: ``ScanSpec.spacing = 'auto': resolve auto values
+        first ...`` (a :class:`~pipescan.errors.ParameterError` on that field).
     ParameterError
         With owner ``"ScanSpec"`` and the field at fault: a side the weld does not have
         (``side``), a start off the seam (``start_angle``), a span beyond one turn or the seam

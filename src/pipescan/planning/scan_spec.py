@@ -7,7 +7,8 @@ from dataclasses import dataclass
 
 from pipescan.errors import ParameterError
 from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
-from pipescan.geometry.welds import Side
+from pipescan.geometry.welds import Side, SweepGeometry
+from pipescan.planning.coverage.part import AUTO
 from pipescan.validation import set_choice, set_number
 
 __all__ = ["Pattern", "ScanSpec"]
@@ -22,6 +23,16 @@ class Pattern(enum.Enum):
     """Sweeps away from the weld and back, joined by index moves (a single-element probe)."""
 
 
+def _set_number_or_auto(obj: object, name: str, **rules: object) -> float | None:
+    """Check a field that takes a number or ``"auto"``: the float stored, or None for auto."""
+    value = getattr(obj, name)
+    if isinstance(value, str):
+        if value != AUTO:
+            raise ParameterError(type(obj).__name__, name, value, f'must be a number or "{AUTO}"')
+        return None
+    return set_number(obj, name, **rules)
+
+
 @dataclass(frozen=True)
 class ScanSpec:
     """What to scan: pattern, side, offsets and spacing of a scan.
@@ -33,14 +44,21 @@ class ScanSpec:
     side : Side or None
         The side of the weld; ``None`` takes the weld's first side (``run``, ``above``, ``ccw``,
         ``pipe``). Checked against the weld by :func:`build_scan`.
-    offset : float [m]
+    offset : float [m] or "auto"
         Probe offset ``c >= 0``: distance along the sweep curve from the weld to the path.
-    sweep_length : float [m]
-        Sweep length ``L > 0`` (meander only).
-    spacing : float [m]
-        Sweep spacing ``d > 0`` along the weld centreline (meander only).
+        ``"auto"`` (default): where the wedge's front clears the weld cap.
+    sweep_length : float [m] or "auto"
+        Sweep length ``L > 0`` (meander only). ``"auto"`` (default): the shortest sweep whose
+        beam coverage of the weld and its heat-affected zone reaches the checks' minimum.
+    spacing : float [m] or "auto"
+        Sweep spacing ``d > 0`` along the weld centreline (meander only). ``"auto"``
+        (default): the largest spacing whose adjacent tracks overlap by ``overlap``.
+    overlap : float
+        The overlap wanted of adjacent passes, a fraction of the probe's footprint in
+        ``[0, 1)`` (what ``spacing = "auto"`` aims at).
     resolution : float [m]
-        Step ``N > 0`` of the paper's arc-length algorithm; with ``TAYLOR``, ``N <= d``.
+        Step ``N > 0`` of the paper's arc-length algorithm; with ``TAYLOR`` and a numeric
+        spacing, ``N <= d``.
     start_angle : float or None
         Weld parameter ``phi_start`` of the first foot: an azimuth [rad] for the closed welds, a
         height ``Z`` [m] on the seam for the longitudinal weld. ``None``: 0, or ``z_start``.
@@ -52,6 +70,11 @@ class ScanSpec:
         ``FIXED`` (default) or ``EVEN``.
     method : ArcLengthMethod
         ``EXACT`` (default), ``TAYLOR`` or ``EQUIDISTANT``.
+    sweep_geometry : SweepGeometry
+        ``NORMAL`` (default) or ``PAPER``: the curves the sweeps follow.
+
+    The ``"auto"`` values are resolved by the planner from the part and the probe;
+    :func:`~pipescan.planning.scan.build_scan` takes numbers only.
 
     Raises
     ------
@@ -62,14 +85,16 @@ class ScanSpec:
 
     pattern: Pattern = Pattern.MEANDER
     side: Side | None = None
-    offset: float = 0.01
-    sweep_length: float = 0.10
-    spacing: float = 0.03
+    offset: float | str = AUTO
+    sweep_length: float | str = AUTO
+    spacing: float | str = AUTO
+    overlap: float = 0.10
     resolution: float = 0.006
     start_angle: float | None = None
     span: float | None = None
     spacing_mode: SpacingMode = SpacingMode.FIXED
     method: ArcLengthMethod = ArcLengthMethod.EXACT
+    sweep_geometry: SweepGeometry = SweepGeometry.NORMAL
 
     def __post_init__(self) -> None:
         set_choice(self, "pattern", Pattern)
@@ -77,11 +102,13 @@ class ScanSpec:
             set_choice(self, "side", Side)
         set_choice(self, "spacing_mode", SpacingMode)
         method = set_choice(self, "method", ArcLengthMethod)
-        set_number(self, "offset", ge=0.0, unit="m")
-        set_number(self, "sweep_length", gt=0.0, unit="m")
-        d = set_number(self, "spacing", gt=0.0, unit="m")
+        set_choice(self, "sweep_geometry", SweepGeometry)
+        _set_number_or_auto(self, "offset", ge=0.0, unit="m")
+        _set_number_or_auto(self, "sweep_length", gt=0.0, unit="m")
+        d = _set_number_or_auto(self, "spacing", gt=0.0, unit="m")
+        set_number(self, "overlap", ge=0.0, lt=1.0)
         n = set_number(self, "resolution", gt=0.0, unit="m")
-        if method is ArcLengthMethod.TAYLOR and n > d:
+        if method is ArcLengthMethod.TAYLOR and d is not None and n > d:
             raise ParameterError(
                 "ScanSpec",
                 "resolution",

@@ -15,7 +15,7 @@ from pipescan.geometry.curves import (
     TorusOffsetCurve,
 )
 from pipescan.geometry.surfaces import CylinderSurface, Surface, TorusSurface
-from pipescan.geometry.welds.base import Mesh, Side, Sweep, Weld
+from pipescan.geometry.welds.base import Mesh, Side, Sweep, SweepGeometry, Weld
 from pipescan.geometry.welds.registry import WELD_TYPES, register_weld
 
 # Importing a weld module registers its type; this order is the order of WELD_TYPES.
@@ -41,6 +41,7 @@ __all__ = [
     "TorusOffsetCurve",
     "CylinderSplineCurve",
     "Sweep",
+    "SweepGeometry",
     "Mesh",
     "WELD_TYPES",
     "register_weld",

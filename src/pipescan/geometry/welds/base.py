@@ -44,6 +44,7 @@ from pipescan.validation import check_number
 
 __all__ = [
     "Side",
+    "SweepGeometry",
     "Weld",
     "Sweep",
     "Mesh",
@@ -75,6 +76,14 @@ class Side(enum.Enum):
     ELBOW = "elbow"
     RUN = "run"
     BRANCH = "branch"
+
+
+class SweepGeometry(enum.Enum):
+    """Which curves the sweeps follow (``ScanSpec.sweep_geometry``; the values are the config's
+    words)."""
+
+    NORMAL = "normal"
+    PAPER = "paper"
 
 
 def check_offsets(v0: float, v1: float, owner: str) -> tuple[float, float]:

@@ -18,6 +18,7 @@ from pipescan.geometry.welds import WELD_TYPES, Side, Weld
 from pipescan.geometry.welds.registry import load_weld_plugins
 from pipescan.kinematics import Design, JointLimits, Manipulator
 from pipescan.planning.checks_spec import ChecksSpec
+from pipescan.planning.coverage.part import PartSpec, ProbeSpec
 from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.plan_config import PlanConfig, TableValue
 from pipescan.planning.scan_spec import ScanSpec
@@ -132,11 +133,14 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
         manipulator = Manipulator(design, limits)
         weld: Weld = weld_class(**args.get(weld_class, {}))
         side = weld.check_side(weld.sides[0] if word is None else word)  # type: ignore[arg-type]
+        part = PartSpec(**args.get(PartSpec, {}))  # type: ignore[arg-type]
+        probe = ProbeSpec(**args.get(ProbeSpec, {}))  # type: ignore[arg-type]
         scan = ScanSpec(side=side, **scan_args)  # type: ignore[arg-type]
         motion = MotionSpec(**args.get(MotionSpec, {}))  # type: ignore[arg-type]
         checks = ChecksSpec(**args.get(ChecksSpec, {}))  # type: ignore[arg-type]
-        tables = tables_as_used(weld, side, {Design: design, JointLimits: limits, ScanSpec: scan,
-                                             MotionSpec: motion, ChecksSpec: checks})  # fmt: skip
+        tables = tables_as_used(weld, side, {Design: design, JointLimits: limits, PartSpec: part,
+                                             ProbeSpec: probe, ScanSpec: scan, MotionSpec: motion,
+                                             ChecksSpec: checks})  # fmt: skip
         return PlanConfig(
             manipulator=manipulator,
             weld=weld,
@@ -144,6 +148,8 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
             scan=scan,
             motion=motion,
             checks=checks,
+            part=part,
+            probe=probe,
             tables=tables,
             source=source,
         )

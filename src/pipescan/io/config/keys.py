@@ -2,7 +2,8 @@
 
 Each key of a table is a :class:`Key`: the file's name for it (``scan.arc_length_method``), the
 domain class and field it sets (``ScanSpec.method``), and the shape of value the file must give
-(a number, a list of 4 numbers, a word from a set of choices, a word). The defaults are not
+(a number, a list of 4 numbers, a list of 1 or 2 numbers, a number or the word ``"auto"``, a
+word from a set of choices, a word). The defaults are not
 written here: :attr:`Key.default` reads them from the domain dataclass's field, so the model
 holds the one set of defaults.
 
@@ -30,8 +31,10 @@ from pipescan.errors import ConfigError, ParameterError, PipescanError
 from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
 from pipescan.geometry.welds import WELD_TYPES
 from pipescan.geometry.welds.registry import load_weld_plugins
+from pipescan.geometry.welds import SweepGeometry
 from pipescan.kinematics import Design, JointLimits
 from pipescan.planning.checks_spec import ChecksSpec
+from pipescan.planning.coverage.part import AUTO, PartSpec, ProbeSpec
 from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.scan_spec import Pattern, ScanSpec
 from pipescan.validation import choice_rule
@@ -49,7 +52,9 @@ __all__ = [
 ]
 
 #: The tables of a config file, in order.
-TABLES: tuple[str, ...] = ("design", "limits", "weld", "scan", "motion", "checks")
+TABLES: tuple[str, ...] = (
+    "design", "limits", "weld", "part", "probe", "scan", "motion", "checks",
+)  # fmt: skip
 
 
 class Shape(enum.Enum):
@@ -59,6 +64,10 @@ class Shape(enum.Enum):
     """A finite real number: an int or a float, not a bool."""
     NUMBERS = "numbers"
     """A list of :attr:`Key.length` numbers (one per joint)."""
+    NUMBER_LIST = "number list"
+    """A list of 1 to :attr:`Key.length` numbers (one beam angle, or a range)."""
+    NUMBER_OR_AUTO = "number or auto"
+    """A number, or the word ``"auto"`` (pipescan chooses the value)."""
     CHOICE = "choice"
     """A word from the values of the enum :attr:`Key.choices`; passed on as the member."""
     WORD = "word"
@@ -79,7 +88,7 @@ class Key:
         Its field (``"method"``); the default is this field's.
     shape : Shape
     length : int
-        The number of values of a ``NUMBERS`` key.
+        The number of values of a ``NUMBERS`` key, the most of a ``NUMBER_LIST`` key.
     choices : enum type or None
         The choices of a ``CHOICE`` key.
     optional : bool
@@ -98,8 +107,11 @@ class Key:
     def __post_init__(self) -> None:
         if (self.shape is Shape.CHOICE) != (self.choices is not None):
             raise TypeError(f"{self.dotted}: a CHOICE key and only a CHOICE key has choices")
-        if (self.shape is Shape.NUMBERS) != (self.length > 0):
-            raise TypeError(f"{self.dotted}: a NUMBERS key and only a NUMBERS key has a length")
+        listed = self.shape in (Shape.NUMBERS, Shape.NUMBER_LIST)
+        if listed != (self.length > 0):
+            raise TypeError(
+                f"{self.dotted}: a NUMBERS or NUMBER_LIST key and only such a key has a length"
+            )
 
     @property
     def dotted(self) -> str:
@@ -142,6 +154,16 @@ class Key:
             return _number(self.dotted, value)
         if self.shape is Shape.NUMBERS:
             return _numbers(self.dotted, value, self.length)
+        if self.shape is Shape.NUMBER_LIST:
+            return _number_list(self.dotted, value, self.length)
+        if self.shape is Shape.NUMBER_OR_AUTO:
+            if isinstance(value, str):
+                if value != AUTO:
+                    raise ConfigError(self.dotted, f'must be a number or "{AUTO}"', value=value)
+                return value
+            if isinstance(value, bool) or not isinstance(value, numbers.Real):
+                raise ConfigError(self.dotted, f'must be a number or "{AUTO}"', value=value)
+            return _number(self.dotted, value)
         if self.choices is not None:  # Shape.CHOICE
             return _choice(self.dotted, value, self.choices)
         if not isinstance(value, str):  # Shape.WORD
@@ -171,6 +193,15 @@ def _numbers(key: str, value: object, length: int) -> list[object]:
     return [_number(key, v, i) for i, v in enumerate(value)]
 
 
+def _number_list(key: str, value: object, most: int) -> list[object]:
+    rule = f"must be a list of 1 {'or' if most == 2 else 'to'} {most} numbers"
+    if not isinstance(value, list | tuple):
+        raise ConfigError(key, rule, value=value)
+    if not 1 <= len(value) <= most:
+        raise ConfigError(key, f"{rule} (got {len(value)})", value=value)
+    return [_number(key, v, i) for i, v in enumerate(value)]
+
+
 def _choice(key: str, value: object, choices: type[enum.Enum]) -> enum.Enum:
     for member in choices:
         if isinstance(value, str) and value == member.value:
@@ -191,12 +222,22 @@ def _keys(table: str, owner: type, shape: Shape = Shape.NUMBER, length: int = 0)
 KEYS: Mapping[str, tuple[Key, ...]] = {
     "design": tuple(_keys("design", Design)),
     "limits": tuple(_keys("limits", JointLimits, Shape.NUMBERS, 4)),
+    "part": tuple(_keys("part", PartSpec)),
+    "probe": (
+        Key("probe", "footprint", ProbeSpec, "footprint"),
+        Key("probe", "angles_deg", ProbeSpec, "angles_deg", Shape.NUMBER_LIST, 2),
+        Key("probe", "skew_deg", ProbeSpec, "skew_deg", Shape.NUMBER_OR_AUTO),
+        Key("probe", "wedge_length", ProbeSpec, "wedge_length"),
+        Key("probe", "wedge_width", ProbeSpec, "wedge_width"),
+        Key("probe", "index_to_front", ProbeSpec, "index_to_front"),
+    ),
     "scan": (
         Key("scan", "pattern", ScanSpec, "pattern", Shape.CHOICE, choices=Pattern),
         Key("scan", "side", ScanSpec, "side", Shape.WORD, optional=True),
-        Key("scan", "offset", ScanSpec, "offset"),
-        Key("scan", "sweep_length", ScanSpec, "sweep_length"),
-        Key("scan", "spacing", ScanSpec, "spacing"),
+        Key("scan", "offset", ScanSpec, "offset", Shape.NUMBER_OR_AUTO),
+        Key("scan", "sweep_length", ScanSpec, "sweep_length", Shape.NUMBER_OR_AUTO),
+        Key("scan", "spacing", ScanSpec, "spacing", Shape.NUMBER_OR_AUTO),
+        Key("scan", "overlap", ScanSpec, "overlap"),
         Key("scan", "resolution", ScanSpec, "resolution"),
         Key("scan", "start_angle", ScanSpec, "start_angle", optional=True),
         Key("scan", "span", ScanSpec, "span", optional=True),
@@ -204,6 +245,8 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
         Key("scan", "standoff", MotionSpec, "standoff"),
         Key("scan", "arc_length_method", ScanSpec, "method", Shape.CHOICE,
             choices=ArcLengthMethod),
+        Key("scan", "sweep_geometry", ScanSpec, "sweep_geometry", Shape.CHOICE,
+            choices=SweepGeometry),
     ),  # fmt: skip
     "motion": (  # MotionSpec.standoff is scan.standoff
         Key("motion", "speed", MotionSpec, "speed"),
