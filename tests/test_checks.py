@@ -18,8 +18,13 @@ LENGTHS = {"offset": 0.01, "sweep_length": 0.10, "spacing": 0.03}
 
 BASE = {
     "weld": {"type": "circumferential"},
-    "scan": {"span": 0.2, "sweep_length": 0.03, "pattern": "meander", "offset": 0.01,
-             "spacing": 0.03},
+    "scan": {
+        "span": 0.2,
+        "sweep_length": 0.03,
+        "pattern": "meander",
+        "offset": 0.01,
+        "spacing": 0.03,
+    },
 }
 
 

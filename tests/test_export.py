@@ -18,8 +18,10 @@ from pipescan.planning.planner import plan_scan
 def plan():
     return plan_scan(
         config_from_dict(
-            {"weld": {"type": "longitudinal"}, "scan": {"span": 0.06, "sweep_length": 0.03,
-                                                  "offset": 0.01, "spacing": 0.03}}
+            {
+                "weld": {"type": "longitudinal"},
+                "scan": {"span": 0.06, "sweep_length": 0.03, "offset": 0.01, "spacing": 0.03},
+            }
         )
     )
 

@@ -336,8 +336,10 @@ def test_sigterm_leaves_no_staging_directory_and_no_plan(tmp_path):
     import time
 
     cfg = tmp_path / "long.toml"
-    cfg.write_text('[weld]\ntype = "branch"\n[scan]\noffset = 0.01\nsweep_length = 0.10\n'
-                   'spacing = 0.03\n[motion]\nsample_time = 0.001\n')
+    cfg.write_text(
+        '[weld]\ntype = "branch"\n[scan]\noffset = 0.01\nsweep_length = 0.10\n'
+        "spacing = 0.03\n[motion]\nsample_time = 0.001\n"
+    )
     proc = subprocess.Popen(
         [sys.executable, "-m", "pipescan", "plan", str(cfg), "--no-plots", "-o",
          str(tmp_path / "out")],

@@ -296,8 +296,11 @@ def test_pictures_leave_pyplot_and_the_backend_alone(tmp_path):
 @pytest.fixture(scope="module")
 def fine_plan():
     """A short meander sampled at 1 ms: more samples than the plots have pixel columns."""
-    cfg = {"weld": {"type": "branch"}, "scan": {"span": 0.2, **LENGTHS},
-           "motion": {"sample_time": 0.001}}
+    cfg = {
+        "weld": {"type": "branch"},
+        "scan": {"span": 0.2, **LENGTHS},
+        "motion": {"sample_time": 0.001},
+    }
     return plan_scan(config_from_dict(cfg))
 
 

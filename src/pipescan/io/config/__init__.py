@@ -1,11 +1,11 @@
 """The plan configuration: TOML -> checked tables -> frozen domain objects, with clear errors.
 
 A config file has the tables ``[design]``, ``[limits]``, ``[weld]``, ``[part]``, ``[probe]``,
-``[scan]``, ``[motion]`` and ``[checks]`` (every key, its unit, default and rule: ``docs/config.md``). Only ``weld.type`` is
-required; every other key takes the default of the domain object it sets, and the weld keys
-are the fields of the weld type's class. Unknown keys are an error. Every error is one line
-naming the dotted key, the value and the rule, raised as :class:`~pipescan.errors.ConfigError`,
-for example::
+``[scan]``, ``[motion]`` and ``[checks]`` (every key, its unit, default and rule:
+``docs/config.md``). Only ``weld.type`` is required; every other key takes the default of the
+domain object it sets, and the weld keys are the fields of the weld type's class. Unknown keys
+are an error. Every error is one line naming the dotted key, the value and the rule, raised as
+:class:`~pipescan.errors.ConfigError`, for example::
 
     scan.spacing = -0.01: must be > 0 m
     limits.jerk[1] = -3: must be > 0

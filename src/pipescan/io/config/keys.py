@@ -29,9 +29,8 @@ from dataclasses import MISSING, dataclass
 
 from pipescan.errors import ConfigError, ParameterError, PipescanError
 from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
-from pipescan.geometry.welds import WELD_TYPES
+from pipescan.geometry.welds import WELD_TYPES, SweepGeometry
 from pipescan.geometry.welds.registry import load_weld_plugins
-from pipescan.geometry.welds import SweepGeometry
 from pipescan.kinematics import Design, JointLimits
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.coverage.part import AUTO, PartSpec, ProbeSpec
