@@ -104,7 +104,7 @@ def _assert_same(stated: dict[str, object], keys: tuple[Key, ...], where: str) -
 SECTIONS = _sections(PAGE.read_text(encoding="utf-8"))
 
 
-@pytest.mark.parametrize("table", ["design", "limits", "scan", "motion", "checks"])
+@pytest.mark.parametrize("table", ["design", "limits", "part", "probe", "scan", "motion", "checks"])
 def test_the_page_states_the_dataclass_defaults(table):
     _assert_same(_stated(SECTIONS[table], 0, 2), KEYS[table], table)
 
