@@ -42,6 +42,7 @@ __all__ = [
     "TorusOffsetCurve",
     "CylinderSplineCurve",
     "Sweep",
+    "SweepGeometry",
     "Mesh",
     "WELD_TYPES",
     "register_weld",
