@@ -30,7 +30,8 @@ def _synthetic_block(
     ``segments`` gives the segment of each sample (default: two segments, halves); ``kinds`` the
     kind word of each segment (default ``approach`` then ``sweep``).
     """
-    from pipescan.planning.samples import KIND_CODES, SampleBlock
+    from pipescan.geometry.welds import Side
+    from pipescan.planning.samples import KIND_CODES, SIDE_CODES, SampleBlock
     from pipescan.planning.segments import SegmentKind
 
     rng = np.random.default_rng(seed)
@@ -44,6 +45,7 @@ def _synthetic_block(
         "t": t.astype(float),
         "segment": seg,
         "kind": codes[seg],
+        "side": np.full(n, SIDE_CODES.index(Side.RUN), dtype=np.int64),
         "s": np.abs(np.sin(t)),
         "x": np.column_stack([0.4 + 0.01 * np.cos(t), 0.02 + 0.01 * np.sin(t), -0.3 + 0 * t,
                               np.pi + 0.1 * np.sin(t)]),

@@ -53,7 +53,7 @@ CATALOGUE = [
     ("no weld table", "[scan]\nspacing = 0.03\n", r"weld\.type: missing"),
     ("unknown weld type", '[weld]\ntype = "tee"\n', r"weld\.type = 'tee': must be one of"),
     ("unknown scan key", _toml(scan_keys="spcing = 0.03"),
-     r"scan\.spcing: unknown key \(valid: pattern, side, offset, .*spacing"),
+     r"scan\.spcing: unknown key \(valid: pattern, side, sides, offset, .*spacing"),
     ("unknown table", _toml(extra="[foo]\nbar = 1"), r"foo: unknown key \(valid: design, limits"),
     ("key of another weld type", _toml(weld_keys="r1 = 0.3"),
      r"weld\.r1: unknown key \(valid: type, radius, z_weld\)"),
@@ -265,10 +265,11 @@ DICT_CATALOGUE = [
     ("unknown table", _cfg(probe={}),
      r"^probe: unknown key \(valid: design, limits, weld, scan, motion, checks\)$"),
     ("unknown key", _cfg(motion={"sped": 1}),
-     r"^motion\.sped: unknown key \(valid: speed, acceleration, jerk, sample_time, home\)$"),
+     r"^motion\.sped: unknown key \(valid: speed, acceleration, jerk, sample_time, home, "
+     r"remount_time\)$"),
     ("unknown scan key lists every scan key", _cfg(scan={"L": 1}),
-     r"^scan\.L: unknown key \(valid: pattern, side, offset, sweep_length, spacing, resolution, "
-     r"start_angle, span, spacing_mode, standoff, arc_length_method\)$"),
+     r"^scan\.L: unknown key \(valid: pattern, side, sides, offset, sweep_length, spacing, "
+     r"resolution, start_angle, span, spacing_mode, standoff, arc_length_method\)$"),
     ("unknown checks key", _cfg(checks={"min_d2": 1}),
      r"^checks\.min_d2: unknown key \(valid: min_d3, min_rho, tilt_limit_deg, "
      r"max_spacing_error\)$"),

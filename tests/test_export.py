@@ -35,11 +35,13 @@ def test_csv_values_round_trip_to_12_digits(plan, tmp_path):
         **{n: tr.ddq[:, i] for i, n in enumerate(["ddq1", "ddq2", "ddq3", "ddq4"])},
     }  # fmt: skip
     idx = {n: CSV_COLUMNS.index(n) for n in ref}
+    idx_side = CSV_COLUMNS.index("side")
     for k, line in enumerate(lines[1:]):
         fields = line.split(",")
         assert len(fields) == len(CSV_COLUMNS)
         assert int(fields[1]) == tr.segment[k]
         assert fields[2] == tr.kinds[tr.segment[k]].value
+        assert fields[idx_side] == plan.path.side.value
         for name, col in ref.items():
             text = fields[idx[name]]
             if math.isnan(col[k]):
@@ -50,9 +52,10 @@ def test_csv_values_round_trip_to_12_digits(plan, tmp_path):
 
 def test_csv_empty_uv_only_on_approach_and_retract(plan, tmp_path):
     path = write_trajectory_csv(plan.trajectory, tmp_path / "t.csv")
+    iu, iv = CSV_COLUMNS.index("u"), CSV_COLUMNS.index("v")
     for line in path.read_text().splitlines()[1:]:
         fields = line.split(",")
-        empty = fields[-2] == "" and fields[-1] == ""
+        empty = fields[iu] == "" and fields[iv] == ""
         assert empty == (fields[2] in ("approach", "retract"))
 
 
@@ -104,13 +107,13 @@ def test_numbers_have_at_least_12_significant_digits(plan, tmp_path):
 
 
 def _csv_table(path):
-    """The CSV read back: {column: array} (kind as words, u/v empty -> NaN)."""
+    """The CSV read back: {column: array} (kind and side as words, u/v empty -> NaN)."""
     lines = path.read_text().splitlines()
     rows = [ln.split(",") for ln in lines[1:]]
     out = {}
     for j, name in enumerate(lines[0].split(",")):
         col = [r[j] for r in rows]
-        if name == "kind":
+        if name in ("kind", "side"):
             out[name] = col
         elif name == "segment":
             out[name] = np.array([int(c) for c in col])
@@ -122,7 +125,7 @@ def _csv_table(path):
 def test_binary_trajectory_reads_back_as_the_csv(plan, tmp_path):
     h5py = pytest.importorskip("h5py")
     from pipescan.io.trajectory_h5 import COLUMN_UNITS, read_trajectory_h5, write_trajectory_h5
-    from pipescan.planning.samples import KIND_CODES
+    from pipescan.planning.samples import KIND_CODES, SIDE_CODES
 
     csv = _csv_table(write_trajectory_csv(plan.trajectory, tmp_path / "t.csv"))
     path = write_trajectory_h5(plan.trajectory.blocks(50), tmp_path / "t.h5", 0.004)
@@ -130,9 +133,11 @@ def test_binary_trajectory_reads_back_as_the_csv(plan, tmp_path):
     assert list(data) == list(CSV_COLUMNS)
     words = [k.value for k in KIND_CODES]
     assert [words[c] for c in data["kind"]] == csv["kind"]
+    side_words = [side.value for side in SIDE_CODES]
+    assert [side_words[c] for c in data["side"]] == csv["side"]
     np.testing.assert_array_equal(data["segment"], csv["segment"])
     for name in CSV_COLUMNS:
-        if name in ("kind", "segment"):
+        if name in ("kind", "segment", "side"):
             continue
         np.testing.assert_array_equal(np.isnan(data[name]), np.isnan(csv[name]), err_msg=name)
         np.testing.assert_array_equal(data[name], csv[name], err_msg=name)  # shortest repr
@@ -143,6 +148,8 @@ def test_binary_trajectory_reads_back_as_the_csv(plan, tmp_path):
         assert f["q3"].attrs["unit"] == "m" and f["dq1"].attrs["unit"] == "rad/s"
         assert f["ddx"].attrs["unit"] == "m/s^2" and f["t"].attrs["unit"] == "s"
         assert h5py.check_enum_dtype(f["kind"].dtype) == {w: i for i, w in enumerate(words)}
+        assert h5py.check_enum_dtype(f["side"].dtype) == {w: i for i, w in enumerate(side_words)}
+        assert list(f.attrs["side_words"]) == side_words
     assert set(COLUMN_UNITS) == set(CSV_COLUMNS)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv", "t.h5"]  # no temporary left
 

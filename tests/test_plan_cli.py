@@ -41,10 +41,11 @@ def test_plan_passes_exit_0_and_writes_files(tmp_path, capsys):
     assert sorted(p.name for p in out.iterdir()) == ["report.json", "trajectory.csv"]
     header = (out / "trajectory.csv").read_text().splitlines()[0]
     assert header == ",".join(CSV_COLUMNS)
-    assert header == (
+    assert header.startswith(  # the first 30 columns never change; new ones come after
         "t,segment,kind,s,x,y,z,phi,dx,dy,dz,dphi,ddx,ddy,ddz,ddphi,"
-        "q1,q2,q3,q4,dq1,dq2,dq3,dq4,ddq1,ddq2,ddq3,ddq4,u,v"
+        "q1,q2,q3,q4,dq1,dq2,dq3,dq4,ddq1,ddq2,ddq3,ddq4,u,v,"
     )
+    assert header.split(",")[30] == "side"
     report = json.loads((out / "report.json").read_text())
     for key in REPORT_KEYS:
         assert key in report, key

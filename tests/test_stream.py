@@ -11,6 +11,7 @@ import pytest
 from pipescan.io.config import config_from_dict
 from pipescan.planning import trajectory as trajectory_module
 from pipescan.planning.decimate import DecimatingSink
+from pipescan.planning.passes import PassSpec
 from pipescan.planning.planner import plan_scan, stream_plan
 from pipescan.planning.samples import SAMPLE_FIELDS, MotionKind, SampleBlock
 from pipescan.planning.sampling import TrajectoryStream
@@ -28,7 +29,7 @@ def _config(weld="branch"):
 def _stream(rows, weld="branch"):
     cfg = _config(weld)
     path = build_scan(cfg.weld, cfg.scan)
-    stream = TrajectoryStream(cfg.manipulator, path.segments, cfg.motion, rows=rows)
+    stream = TrajectoryStream(cfg.manipulator, (PassSpec(path),), cfg.motion, rows=rows)
     blocks = list(stream)
     return blocks, stream
 
@@ -122,7 +123,7 @@ def test_a_sample_budget_refuses_a_plan_before_sampling():
     cfg = _config()
     path = build_scan(cfg.weld, cfg.scan)
     with pytest.raises(ParameterError, match="more than the 10 samples in the test"):
-        TrajectoryStream(cfg.manipulator, path.segments, cfg.motion,
+        TrajectoryStream(cfg.manipulator, (PassSpec(path),), cfg.motion,
                          budget=SampleBudget(10, "in the test"))  # fmt: skip
 
 

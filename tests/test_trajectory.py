@@ -8,6 +8,7 @@ the cruise speed.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import io
 import tempfile
@@ -310,22 +311,30 @@ def test_orientation_rule_on_a_cylinder_points_radially_inward():
     np.testing.assert_allclose(np.abs(phi), np.pi, atol=1e-12)
 
 
-def test_build_trajectory_needs_segments():
+def test_build_trajectory_needs_passes_with_segments():
     from pipescan.errors import InputError
     from pipescan.kinematics.manipulator import Manipulator
     from pipescan.planning.motion_spec import MotionSpec
+    from pipescan.planning.passes import PassSpec
     from pipescan.planning.trajectory import build_trajectory
 
-    with pytest.raises(InputError, match="scan path has no segments"):
+    with pytest.raises(InputError, match="the plan has no passes"):
         build_trajectory(Manipulator.default(), (), MotionSpec())
+    plan = planned("circumferential", "above", "meander")
+    empty = dataclasses.replace(plan.path, segments=())
+    with pytest.raises(InputError, match="scan path has no segments"):
+        build_trajectory(Manipulator.default(), (PassSpec(empty),), MotionSpec())
+    with pytest.raises(InputError, match="the first pass starts the plan"):
+        build_trajectory(Manipulator.default(), (PassSpec(plan.path, 1.0),), MotionSpec())
 
 
 def test_progress_is_reported_per_segment():
+    from pipescan.planning.passes import PassSpec
     from pipescan.planning.trajectory import build_trajectory
 
     plan = planned("circumferential", "above", "meander")
     calls = []
-    tr = build_trajectory(plan.manipulator, plan.path.segments, plan.config.motion,
+    tr = build_trajectory(plan.manipulator, (PassSpec(plan.path),), plan.config.motion,
                           progress=lambda done, total: calls.append((done, total)))  # fmt: skip
     assert calls[-1] == (tr.segments, tr.segments)
     assert [c[0] for c in calls] == sorted(c[0] for c in calls)

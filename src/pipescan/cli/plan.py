@@ -288,6 +288,14 @@ def _write_plan(
     return streamed
 
 
+def _sides_text(streamed: StreamedPlan) -> str:
+    """``run side``, or ``run and branch sides`` for a plan over several sides."""
+    words = [path.side.value for path in streamed.paths]
+    if len(words) == 1:
+        return f"{words[0]} side"
+    return f"{', '.join(words[:-1])} and {words[-1]} sides"
+
+
 def _summary(streamed: StreamedPlan, written: list[Path]) -> str:
     """A short human summary of a plan."""
     rep = streamed.report
@@ -297,7 +305,7 @@ def _summary(streamed: StreamedPlan, written: list[Path]) -> str:
     sp = rep.spacing
     lines = [
         f"pipescan plan: {cfg.weld.weld_type} weld, {cfg.scan.pattern.value} scan on the "
-        f"{cfg.side.value} side ({cfg.source})",
+        f"{_sides_text(streamed)} ({cfg.source})",
         f"  segments  {rep.segments} ({parts})",
         f"  duration  {rep.duration_s:.2f} s, {rep.samples} samples at "
         f"T_S = {cfg.motion.sample_time:g} s",

@@ -2,7 +2,8 @@
 
 ``trajectory.csv`` and ``trajectory.h5`` carry the same columns, in the same order, from the
 same table: ``t, segment, kind, s``, then the task and joint vectors and their rates, then the
-weld coordinates ``u, v``.
+weld coordinates ``u, v`` -- these 30 first, always in this order -- and then ``side``, the side
+of the weld the sample serves.
 """
 
 from __future__ import annotations
@@ -33,11 +34,12 @@ CSV_COLUMNS: tuple[str, ...] = (
     "t", "segment", "kind", "s",
     *(name for _, names, _ in VECTOR_COLUMNS for name in names),
     "u", "v",
+    "side",
 )  # fmt: skip
 
-#: The unit of every column (``1`` for the segment index and the kind code).
+#: The unit of every column (``1`` for the segment index and the kind and side codes).
 COLUMN_UNITS: dict[str, str] = {
-    "t": "s", "segment": "1", "kind": "1", "s": "m", "u": "m", "v": "m",
+    "t": "s", "segment": "1", "kind": "1", "s": "m", "u": "m", "v": "m", "side": "1",
     **{name: unit + _RATE[field]
        for field, names, units in VECTOR_COLUMNS
        for name, unit in zip(names, units, strict=True)},
@@ -45,10 +47,10 @@ COLUMN_UNITS: dict[str, str] = {
 
 
 def block_columns(block: SampleBlock) -> dict[str, NDArray[np.generic]]:
-    """A block's values by column, in :data:`CSV_COLUMNS` order (``kind`` as its code).
+    """A block's values by column, in :data:`CSV_COLUMNS` order (``kind`` and ``side`` as codes).
 
     The vector columns are views of the block's ``(n, 4)`` arrays; ``u`` and ``v`` are NaN on
-    the approach and retract samples.
+    the approach, retract and pause samples.
     """
     out: dict[str, NDArray[np.generic]] = {
         "t": block.t, "segment": block.segment, "kind": block.kind, "s": block.s,
@@ -58,4 +60,5 @@ def block_columns(block: SampleBlock) -> dict[str, NDArray[np.generic]]:
         for j, name in enumerate(names):
             out[name] = arr[:, j]
     out["u"], out["v"] = block.u, block.v
+    out["side"] = block.side
     return out

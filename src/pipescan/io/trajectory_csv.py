@@ -1,8 +1,9 @@
 """``trajectory.csv``: one row per sample, written block by block.
 
-The header row and these 30 columns, in order: ``t, segment, kind, s, x, y, z, phi, dx, dy, dz,
-dphi, ddx, ddy, ddz, ddphi, q1..q4, dq1..dq4, ddq1..ddq4, u, v``. ``segment`` is an integer,
-``kind`` its word, ``u`` and ``v`` are empty on approach and retract rows, and every number is
+The header row and these 31 columns, in order: ``t, segment, kind, s, x, y, z, phi, dx, dy, dz,
+dphi, ddx, ddy, ddz, ddphi, q1..q4, dq1..dq4, ddq1..ddq4, u, v, side`` (the first 30 never
+change; new columns come after them). ``segment`` is an integer, ``kind`` and ``side`` words,
+``u`` and ``v`` are empty on approach, retract and pause rows, and every number is
 written in its shortest round-trip form (at least the 12 significant digits asked; the value
 read back is the float written). Rows are formatted by polars, a block at a time.
 """
@@ -18,7 +19,7 @@ import numpy as np
 
 from pipescan.io.atomic import atomic_writer
 from pipescan.io.columns import CSV_COLUMNS, block_columns
-from pipescan.planning.samples import KIND_CODES, SampleBlock
+from pipescan.planning.samples import KIND_CODES, SIDE_CODES, SampleBlock
 from pipescan.planning.trajectory import Trajectory
 
 __all__ = ["CSV_COLUMNS", "CSV_CHUNK_ROWS", "CsvWriter", "TrajectorySource", "block_rows",
@@ -31,6 +32,7 @@ CSV_CHUNK_ROWS = 65536
 TrajectorySource = Trajectory | Iterable[SampleBlock]
 
 _WORDS = [k.value for k in KIND_CODES]
+_SIDE_WORDS = [side.value for side in SIDE_CODES]
 
 
 def block_rows(source: TrajectorySource, rows: int) -> Iterator[SampleBlock]:
@@ -53,7 +55,9 @@ def write_csv_rows(block: SampleBlock, fh: IO[bytes]) -> None:
     for name, arr in values.items():
         if name == "kind":
             columns.append(pl.Series("kind", _WORDS).gather(block.kind))
-        elif name in ("u", "v"):  # empty on the approach and retract rows
+        elif name == "side":
+            columns.append(pl.Series("side", _SIDE_WORDS).gather(block.side))
+        elif name in ("u", "v"):  # empty on the approach, retract and pause rows
             columns.append(pl.Series(name, arr, nan_to_null=True))
         else:
             columns.append(pl.Series(name, np.ascontiguousarray(arr)))

@@ -4,9 +4,9 @@ The file holds one 1-D dataset per column of ``trajectory.csv``, same names, sam
 root attribute ``columns``), each extended as the blocks arrive (chunked, so a plan of any
 length streams in bounded memory). Every dataset carries its unit in the attribute ``unit``;
 ``segment`` is an integer, ``kind`` an HDF5 enumeration of the segment kinds (its integer code
-is the index in ``kind_words``), ``u`` and ``v`` are NaN on approach and retract samples. The
-root attributes also give ``schema`` (``pipescan.trajectory/1``), ``sample_time_s`` and
-``samples``.
+is the index in ``kind_words``), ``side`` one of the weld sides (its code the index in
+``side_words``), ``u`` and ``v`` are NaN on approach, retract and pause samples. The root
+attributes also give ``schema`` (``pipescan.trajectory/1``), ``sample_time_s`` and ``samples``.
 
 HDF5 is chosen over Parquet because appendable chunked datasets take a stream naturally (no
 row groups held back, no footer to rewrite) and because the open NDE format that ultrasonic
@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 from pipescan.io.atomic import atomic_temp
 from pipescan.io.columns import COLUMN_UNITS, CSV_COLUMNS, block_columns
 from pipescan.io.trajectory_csv import TrajectorySource, block_rows
-from pipescan.planning.samples import KIND_CODES, SampleBlock
+from pipescan.planning.samples import KIND_CODES, SIDE_CODES, SampleBlock
 
 if TYPE_CHECKING:
     import h5py
@@ -37,7 +37,6 @@ __all__ = ["H5_SCHEMA", "H5_CHUNK_ROWS", "COLUMN_UNITS", "H5Writer", "write_traj
 H5_SCHEMA = "pipescan.trajectory/1"
 #: Rows per HDF5 chunk.
 H5_CHUNK_ROWS = 32768
-
 
 
 class H5Writer:
@@ -62,10 +61,13 @@ class H5Writer:
         f.attrs["schema"] = H5_SCHEMA
         f.attrs["columns"] = list(CSV_COLUMNS)
         f.attrs["kind_words"] = [k.value for k in KIND_CODES]
+        f.attrs["side_words"] = [side.value for side in SIDE_CODES]
         f.attrs["sample_time_s"] = float(sample_time)
         kind_type = h5py.enum_dtype({k.value: i for i, k in enumerate(KIND_CODES)}, basetype="i1")
+        side_type = h5py.enum_dtype({s.value: i for i, s in enumerate(SIDE_CODES)}, basetype="i1")
+        types = {"segment": np.dtype(np.int64), "kind": kind_type, "side": side_type}
         for name in CSV_COLUMNS:
-            dtype = {"segment": np.dtype(np.int64), "kind": kind_type}.get(name, np.float64)
+            dtype = types.get(name, np.float64)
             ds = f.create_dataset(name, shape=(0,), maxshape=(None,), dtype=dtype,
                                   chunks=(H5_CHUNK_ROWS,))  # fmt: skip
             ds.attrs["unit"] = COLUMN_UNITS[name]
@@ -77,7 +79,7 @@ class H5Writer:
         for name, values in block_columns(block).items():
             ds = self.file[name]
             ds.resize((self.rows + n,))
-            ds[self.rows :] = values.astype(np.int8) if name == "kind" else values
+            ds[self.rows :] = values.astype(np.int8) if name in ("kind", "side") else values
         self.rows += n
 
     def close(self) -> None:
@@ -124,7 +126,8 @@ def write_trajectory_h5(
 def read_trajectory_h5(path: str | os.PathLike[str]) -> dict[str, NDArray[np.generic]]:
     """The columns of a ``trajectory.h5`` file, ``{name: array}`` in the file's column order.
 
-    ``kind`` comes back as its integer codes (the index in the file's ``kind_words``).
+    ``kind`` and ``side`` come back as their integer codes (the index in the file's
+    ``kind_words`` and ``side_words``).
     """
     import h5py
 

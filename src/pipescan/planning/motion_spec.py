@@ -32,6 +32,9 @@ class MotionSpec:
     standoff : float
         Distance of the stand-off pose from the surface along the normal [m], > 0; the
         touch-down and lift-off lines have this length.
+    remount_time : float
+        How long the plan pauses at ``home`` before a pass that needs the probe remounted (a
+        side whose probe mount differs from the previous pass's) [s], >= 0.
 
     Raises
     ------
@@ -46,6 +49,7 @@ class MotionSpec:
     sample_time: float = 0.004
     home: tuple[float, float, float, float] = DEFAULT_HOME
     standoff: float = 0.02
+    remount_time: float = 60.0
 
     def __post_init__(self) -> None:
         set_number(self, "speed", gt=0.0, unit="m/s")
@@ -54,3 +58,4 @@ class MotionSpec:
         set_number(self, "sample_time", gt=0.0, unit="s")
         set_numbers(self, "home", 4, what="joint values")
         set_number(self, "standoff", gt=0.0, unit="m")
+        set_number(self, "remount_time", ge=0.0, unit="s")

@@ -14,8 +14,9 @@ from pipescan.planning.scan_spec import ScanSpec
 
 __all__ = ["PlanConfig", "TableValue"]
 
-TableValue = float | str | list[float] | None
-"""A value of the inputs-as-used tables: a number, a word, a joint list, or nothing."""
+TableValue = float | str | list[float] | list[str] | None
+"""A value of the inputs-as-used tables: a number, a word, a joint list, a list of words, or
+nothing."""
 
 
 @dataclass(frozen=True)
@@ -29,7 +30,8 @@ class PlanConfig:
     weld : Weld
         The weld to scan.
     side : Side
-        The side of the weld scanned (the scan's side, or the weld's first side).
+        The side of the weld scanned (the scan's side, or the weld's first side); with
+        several sides, the first of them.
     scan : ScanSpec
     motion : MotionSpec
         Path limits, sample time, home and stand-off.

@@ -1,8 +1,9 @@
 """The product's main job: a config becomes a scan path, a timed trajectory and a report.
 
-The pipeline runs one way: weld + scan spec -> path segments
-(:func:`pipescan.planning.scan.build_scan`) -> the timed task and joint samples, block by block
-(:class:`pipescan.planning.sampling.TrajectoryStream`) -> checks
+The pipeline runs one way: weld + scan spec -> a scan path per side
+(:func:`pipescan.planning.scan.build_passes`), each a pass with the pause before it
+(:func:`pipescan.planning.passes.plan_passes`) -> the timed task and joint samples, block by
+block (:class:`pipescan.planning.sampling.TrajectoryStream`) -> checks
 (:class:`pipescan.planning.checks.PlanChecks`) and any block sinks (file writers).
 
 :func:`plan_scan` collects the blocks into one in-memory :class:`Plan`; :func:`stream_plan`
@@ -20,10 +21,11 @@ from pipescan.errors import PipescanError, SingularityError, UnreachableError
 from pipescan.geometry.welds import Weld
 from pipescan.kinematics.manipulator import Manipulator
 from pipescan.planning.checks import PlanChecks, Report, SpacingSummary
+from pipescan.planning.passes import plan_passes
 from pipescan.planning.plan_config import PlanConfig
 from pipescan.planning.samples import BlockSink, MotionKind, SampleBlock, SegmentTiming
 from pipescan.planning.sampling import SampleBudget, TrajectoryStream
-from pipescan.planning.scan import ScanPath, build_scan
+from pipescan.planning.scan import ScanPath, build_passes
 from pipescan.planning.trajectory import Trajectory, collect_trajectory
 
 __all__ = ["Plan", "StreamedPlan", "SampleBudget", "memory_budget", "plan_scan", "stream_plan",
@@ -40,8 +42,9 @@ class Plan:
         The configuration it was planned from.
     manipulator : Manipulator
     weld : Weld
-    path : ScanPath
-        The scan path (segments without approach and retract).
+    paths : tuple of ScanPath
+        The scan path of every pass, one per side, in time order (segments without approach
+        and retract).
     trajectory : Trajectory
         The timed trajectory, approach and retract included (for a streamed plan's pictures,
         possibly thinned: see :class:`pipescan.planning.decimate.DecimatingSink`).
@@ -52,9 +55,14 @@ class Plan:
     config: PlanConfig
     manipulator: Manipulator
     weld: Weld
-    path: ScanPath
+    paths: tuple[ScanPath, ...]
     trajectory: Trajectory
     report: Report
+
+    @property
+    def path(self) -> ScanPath:
+        """The first pass's scan path (the only one of a one-sided plan)."""
+        return self.paths[0]
 
     @property
     def ok(self) -> bool:
@@ -69,16 +77,22 @@ class StreamedPlan:
     Attributes
     ----------
     config : PlanConfig
-    path : ScanPath
+    paths : tuple of ScanPath
+        The scan path of every pass, in time order.
     timings : tuple of SegmentTiming
         Every segment, in time order.
     report : Report
     """
 
     config: PlanConfig
-    path: ScanPath
+    paths: tuple[ScanPath, ...]
     timings: tuple[SegmentTiming, ...]
     report: Report
+
+    @property
+    def path(self) -> ScanPath:
+        """The first pass's scan path (the only one of a one-sided plan)."""
+        return self.paths[0]
 
     @property
     def ok(self) -> bool:
@@ -88,7 +102,7 @@ class StreamedPlan:
     def with_trajectory(self, trajectory: Trajectory) -> Plan:
         """The :class:`Plan` with ``trajectory`` (the samples kept by a sink)."""
         cfg = self.config
-        return Plan(cfg, cfg.manipulator, cfg.weld, self.path, trajectory, self.report)
+        return Plan(cfg, cfg.manipulator, cfg.weld, self.paths, trajectory, self.report)
 
 
 def spacing_summary(path: ScanPath, method: str) -> SpacingSummary:
@@ -117,8 +131,8 @@ def _explained(exc: UnreachableError | SingularityError, zk: float) -> PipescanE
     )
 
 
-#: Bytes of a sample in an in-memory Trajectory (31 float64 or int64 numbers).
-SAMPLE_BYTES = 31 * 8
+#: Bytes of a sample in an in-memory Trajectory (32 float64 or int64 numbers).
+SAMPLE_BYTES = 32 * 8
 
 
 def memory_budget() -> SampleBudget:
@@ -135,13 +149,15 @@ def _run(
     sinks: Sequence[BlockSink],
     progress: Callable[[int, int], None] | None,
     budget: SampleBudget | None,
+    remounts: Sequence[bool] | None,
 ) -> StreamedPlan:
-    path = build_scan(config.weld, config.scan)
+    paths = build_passes(config.weld, config.scan)
+    passes = plan_passes(paths, remounts, config.motion.remount_time)
     manipulator = config.manipulator
     checks = PlanChecks(manipulator, config.checks, config.motion.sample_time, config.weld)
     motions: list[MotionKind] = []
     try:
-        stream = TrajectoryStream(manipulator, path.segments, config.motion, progress=progress,
+        stream = TrajectoryStream(manipulator, passes, config.motion, progress=progress,
                                   budget=budget)  # fmt: skip
         for block in stream:
             motions.extend(tm.motion for tm in stream.timings[len(motions) :])
@@ -153,11 +169,11 @@ def _run(
     report = checks.report(
         duration=stream.duration,
         segments=len(stream.timings),
-        path_length=path.length,
-        spacing=spacing_summary(path, config.scan.method.value),
+        path_length=float(sum(path.length for path in paths)),
+        spacing=spacing_summary(paths[0], config.scan.method.value),  # every side: the same feet
         inputs=config.tables,
     )
-    return StreamedPlan(config, path, tuple(stream.timings), report)
+    return StreamedPlan(config, paths, tuple(stream.timings), report)
 
 
 def stream_plan(
@@ -166,6 +182,7 @@ def stream_plan(
     *,
     progress: Callable[[int, int], None] | None = None,
     budget: SampleBudget | None = None,
+    remounts: Sequence[bool] | None = None,
 ) -> StreamedPlan:
     """Plan a scan and hand its samples to ``sinks`` block by block, holding no whole-plan array.
 
@@ -179,11 +196,15 @@ def stream_plan(
         Called as the trajectory's segments are sampled.
     budget : SampleBudget, optional
         The most samples the plan may take (what its files must fit in); unbounded without.
+    remounts : sequence of bool, optional
+        Per pass (per side of ``ScanSpec.sides``, in order): whether the probe must be remounted
+        before it, so that the plan pauses ``MotionSpec.remount_time`` at home first; the first
+        is False. Without it, every pass after the first is preceded by a remount.
 
     Returns
     -------
     StreamedPlan
-        The report, the path and the segment timings.
+        The report, the paths and the segment timings.
 
     Raises
     ------
@@ -194,7 +215,7 @@ def stream_plan(
     UnreachableError, SingularityError
         A path the manipulator cannot follow at all (no regular inverse).
     """
-    return _run(config, sinks, progress, budget)
+    return _run(config, sinks, progress, budget, remounts)
 
 
 class _Collector:
@@ -205,8 +226,13 @@ class _Collector:
         self.blocks.append(block)
 
 
-def plan_scan(config: PlanConfig, *, progress: Callable[[int, int], None] | None = None) -> Plan:
-    """Plan a scan: path, trajectory and checks, the whole trajectory in memory.
+def plan_scan(
+    config: PlanConfig,
+    *,
+    progress: Callable[[int, int], None] | None = None,
+    remounts: Sequence[bool] | None = None,
+) -> Plan:
+    """Plan a scan: paths, trajectory and checks, the whole trajectory in memory.
 
     Parameters and errors as :func:`stream_plan`; the budget is the physical memory
     (:func:`memory_budget`).
@@ -216,6 +242,6 @@ def plan_scan(config: PlanConfig, *, progress: Callable[[int, int], None] | None
     Plan
     """
     keep = _Collector()
-    streamed = _run(config, (keep,), progress, memory_budget())
+    streamed = _run(config, (keep,), progress, memory_budget(), remounts)
     trajectory = collect_trajectory(keep.blocks, streamed.timings, config.motion.sample_time)
     return streamed.with_trajectory(trajectory)

@@ -15,10 +15,12 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from pipescan.geometry.welds import Side
 from pipescan.planning.segments import SegmentKind
 
 __all__ = [
     "KIND_CODES",
+    "SIDE_CODES",
     "SAMPLE_FIELDS",
     "BlockSink",
     "MotionKind",
@@ -31,6 +33,10 @@ FloatArray = NDArray[np.float64]
 
 #: The integer code of each segment kind in :attr:`SampleBlock.kind` (its position here).
 KIND_CODES: tuple[SegmentKind, ...] = tuple(SegmentKind)
+
+#: The integer code of each side in :attr:`SampleBlock.side` (its position here): one code for
+#: every weld type, so that a sample's side reads without knowing the weld.
+SIDE_CODES: tuple[Side, ...] = tuple(Side)
 
 
 class MotionKind(enum.Enum):
@@ -56,6 +62,9 @@ class SegmentTiming:
         Start time on the plan's clock and duration.
     length : float or None [m]
         Path length of a Cartesian segment; None for a joint-space move.
+    pass_index : int
+        The pass the segment belongs to, from 0 (a pass is the scan of one side, with its
+        approach, retract and the pause before it).
     """
 
     kind: SegmentKind
@@ -63,6 +72,7 @@ class SegmentTiming:
     start: float
     duration: float
     length: float | None
+    pass_index: int = 0
 
 
 @dataclass(frozen=True)
@@ -79,6 +89,9 @@ class SampleBlock:
         Segment index of each sample, from 0 in time order.
     kind : ndarray of int, shape (n,)
         Kind code of each sample: the index of its :class:`SegmentKind` in :data:`KIND_CODES`.
+    side : ndarray of int, shape (n,)
+        Side code of each sample: the index of the side of the weld it serves in
+        :data:`SIDE_CODES` (approach, retract and pause samples take the side of their pass).
     s : ndarray, shape (n,) [m]
         Distance the transducer point has travelled within the segment.
     x, dx, ddx : ndarray, shape (n, 4) [m, m, m, rad] and rates
@@ -86,7 +99,7 @@ class SampleBlock:
     q, dq, ddq : ndarray, shape (n, 4) [rad, rad, m, rad] and rates
         Joint trajectory (revolute joints unwrapped).
     u, v : ndarray, shape (n,) [m]
-        Weld coordinates of scan samples; NaN for approach and retract samples.
+        Weld coordinates of scan samples; NaN for approach, retract and pause samples.
     tilt : ndarray, shape (n,) [rad]
         Angle between the transducer axis and the inward surface normal (NaN during the
         joint-space moves).
@@ -96,6 +109,7 @@ class SampleBlock:
     t: FloatArray
     segment: NDArray[np.int64]
     kind: NDArray[np.int64]
+    side: NDArray[np.int64]
     s: FloatArray
     x: FloatArray
     dx: FloatArray
@@ -130,6 +144,11 @@ class SampleBlock:
         words = [k.value for k in KIND_CODES]
         return [words[c] for c in self.kind.tolist()]
 
+    def side_words(self) -> list[str]:
+        """The CSV word of each sample's side (``run``, ``branch``...)."""
+        words = [side.value for side in SIDE_CODES]
+        return [words[c] for c in self.side.tolist()]
+
 
 #: The per-sample array fields of a block, in order.
 SAMPLE_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(SampleBlock) if f.name != "start")
@@ -158,4 +177,3 @@ def concatenate_blocks(blocks: Iterable[SampleBlock]) -> dict[str, NDArray[np.ge
     if not parts["t"]:
         raise ValueError("no blocks to concatenate")
     return {name: np.concatenate(arrays) for name, arrays in parts.items()}
-

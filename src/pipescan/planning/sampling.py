@@ -18,19 +18,21 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from pipescan.errors import ParameterError
+from pipescan.errors import InputError, ParameterError
 from pipescan.geometry.arclength import ArcLengthMethod, parameter_at_arc_length
 from pipescan.kinematics.manipulator import Manipulator
 from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.orientation import orientation_from_normal, orientation_rates, tilt_angle
-from pipescan.planning.samples import KIND_CODES, SampleBlock, SegmentTiming
-from pipescan.planning.segments import PathSegment
+from pipescan.planning.passes import PassSpec
+from pipescan.planning.samples import KIND_CODES, SIDE_CODES, SampleBlock, SegmentTiming
 from pipescan.planning.timeline import (
     CartesianPiece,
     JointPiece,
     Piece,
+    Timeline,
     check_every_segment_sampled,
     grid_range,
+    pause_piece,
     plan_timeline,
     retract_pieces,
 )
@@ -200,58 +202,79 @@ def sample_joint_move(
 
 
 class TrajectoryStream:
-    """A scan's samples as consecutive :class:`SampleBlock` of at most ``rows`` samples.
+    """A plan's samples as consecutive :class:`SampleBlock` of at most ``rows`` samples.
 
-    Iterate once. The timings of the segments grow in :attr:`timings` as the iteration
-    reaches them; after it, :attr:`timings` holds every segment and :attr:`samples` the count.
+    The passes are moved through in order, each from ``home`` back to ``home``, with its pause
+    at ``home`` before it; segment indices run on over the whole plan. Iterate once. The
+    timings of the segments grow in :attr:`timings` as the iteration reaches them; after it,
+    :attr:`timings` holds every segment and :attr:`samples` the count.
 
     Parameters
     ----------
     manipulator : Manipulator
-    segments : sequence of PathSegment
-        The scan path in time order, consecutive segments meeting end to start.
+    passes : sequence of PassSpec
+        The passes in time order (:func:`pipescan.planning.passes.plan_passes`), at least one;
+        the first has no pause before it.
     motion : MotionSpec
         Path limits, sample time, home and stand-off distance.
     rows : int
         Largest block.
     progress : callable (done, total), optional
-        Called after each segment is sampled.
+        Called after each segment is sampled (``total`` is complete once the last retract is
+        timed).
     budget : SampleBudget, optional
-        The most samples the plan may take (checked on the timeline, before any sample).
+        The most samples the plan may take (checked on the timelines, before any sample).
 
     Raises
     ------
     InputError
-        No segments (when built).
+        No passes, or a pause before the first (when built).
     UnreachableError, SingularityError
         A path or stand-off pose the manipulator cannot reach regularly.
     ParameterError
-        ``MotionSpec.sample_time`` so long that a segment gets no sample (once the retract is
-        timed, before it is sampled), or so short that the plan would break the budget.
+        ``MotionSpec.sample_time`` so long that a segment gets no sample (once a pass's retract
+        is timed, before it is sampled), or so short that the plan would break the budget.
     """
 
     def __init__(
         self,
         manipulator: Manipulator,
-        segments: Sequence[PathSegment],
+        passes: Sequence[PassSpec],
         motion: MotionSpec,
         *,
         rows: int = BLOCK_ROWS,
         progress: Callable[[int, int], None] | None = None,
         budget: SampleBudget | None = None,
     ) -> None:
+        if not passes:
+            raise InputError("scan: the plan has no passes")
+        if passes[0].pause_before != 0.0:
+            raise InputError(
+                f"scan: the first pass starts the plan, so it has no pause before it "
+                f"(pause_before = {passes[0].pause_before:g} s)"
+            )
         self.manipulator = manipulator
-        self.timeline = plan_timeline(manipulator, segments, motion)
-        if budget is not None:  # the retract, timed later, is a short joint move
-            length = float(sum(seg.length for seg in segments))
-            budget.check(float(self.timeline.starts[-1]), motion.sample_time, length)
+        self.passes = tuple(passes)
+        self.timelines = tuple(plan_timeline(manipulator, p.path.segments, motion)
+                               for p in self.passes)  # fmt: skip
+        if budget is not None:  # the retracts, timed later, are short joint moves
+            duration = sum(p.pause_before + float(tl.starts[-1])
+                           for p, tl in zip(self.passes, self.timelines, strict=True))  # fmt: skip
+            length = float(sum(p.path.length for p in self.passes))
+            budget.check(duration, motion.sample_time, length)
         self.sample_time = motion.sample_time
         self.rows = max(1, int(rows))
         self.progress = progress
         self.timings: list[SegmentTiming] = []
         self.samples = 0
+        self._sides: list[int] = []  # side code of each segment
         self._pending: list[tuple[int, _Samples]] = []
         self._pending_rows = 0
+
+    @property
+    def timeline(self) -> Timeline:
+        """The first pass's timeline."""
+        return self.timelines[0]
 
     @property
     def duration(self) -> float:
@@ -259,26 +282,54 @@ class TrajectoryStream:
         last = self.timings[-1]
         return last.start + last.duration
 
+    def _add(self, piece: Piece, start: float, pass_index: int, side: int) -> int:
+        """Append the timing of ``piece`` starting at ``start`` [s]; its segment index."""
+        length = piece.length if isinstance(piece, CartesianPiece) else None
+        self.timings.append(SegmentTiming(piece.kind, piece.motion, float(start), piece.duration,
+                                          length, pass_index))  # fmt: skip
+        self._sides.append(side)
+        return len(self.timings) - 1
+
     def __iter__(self) -> Iterator[SampleBlock]:
-        tl = self.timeline
-        state = _State(q=tl.home, phi=tl.phi_standoff)
-        pieces: list[Piece] = list(tl.pieces)
-        n_total = len(pieces) + 2  # the retract moves are timed once the lift-off end is known
-        for i, piece in enumerate(tl.pieces):
-            self.timings.append(tl.timing(i))
-            yield from self._sample_piece(i, piece, state, last=False)
-            if self.progress is not None:
-                self.progress(i + 1, n_total)
-        retract = retract_pieces(tl, state.q)
-        starts = tl.starts[-1] + np.concatenate([[0.0], np.cumsum([m.duration for m in retract])])
-        for move, start in zip(retract, starts[:-1], strict=True):
-            self.timings.append(SegmentTiming(move.kind, move.motion, float(start),
-                                              move.duration, None))  # fmt: skip
-            pieces.append(move)
-        check_every_segment_sampled(self.timings, self.sample_time)
-        n_total = len(pieces)
-        for i in range(len(tl.pieces), n_total):
-            yield from self._sample_piece(i, pieces[i], state, last=i == n_total - 1)
+        first = self.timelines[0]
+        state = _State(q=first.home, phi=first.phi_standoff)
+        n_passes = len(self.passes)
+        # the retract moves are timed once the lift-off end is known: two each until then
+        n_total = sum(len(tl.pieces) + 2 + (p.pause_before > 0.0)
+                      for p, tl in zip(self.passes, self.timelines, strict=True))  # fmt: skip
+        done = 0
+        clock = 0.0
+        for p, (spec, tl) in enumerate(zip(self.passes, self.timelines, strict=True)):
+            side = SIDE_CODES.index(spec.path.side)
+            pieces: list[Piece] = []
+            if spec.pause_before > 0.0:
+                pieces.append(pause_piece(tl.home, spec.pause_before))
+                self._add(pieces[0], clock, p, side)
+                clock += spec.pause_before
+            for i, piece in enumerate(tl.pieces):
+                pieces.append(piece)
+                self._add(piece, clock + float(tl.starts[i]), p, side)
+            clock += float(tl.starts[-1])
+            first_index = len(self.timings) - len(pieces)
+            for j, piece in enumerate(pieces):
+                yield from self._sample_piece(first_index + j, piece, state, last=False)
+                done += 1
+                if self.progress is not None:
+                    self.progress(done, n_total)
+            retract = retract_pieces(tl, state.q)
+            n_total += len(retract) - 2
+            indices = []
+            for move in retract:
+                indices.append(self._add(move, clock, p, side))
+                clock += move.duration
+            last_pass = p == n_passes - 1
+            check_every_segment_sampled(self.timings, self.sample_time, complete=last_pass)
+            for j, (index, move) in enumerate(zip(indices, retract, strict=True)):
+                last = last_pass and j == len(retract) - 1
+                yield from self._sample_piece(index, move, state, last=last)
+                done += 1
+                if self.progress is not None and not last:
+                    self.progress(done, n_total)
         if self.progress is not None:
             self.progress(n_total, n_total)
         if self._pending_rows:
@@ -314,12 +365,14 @@ class TrajectoryStream:
         counts = [len(p.s) for _, p in parts]
         seg = np.repeat(np.array([i for i, _ in parts], dtype=np.int64), counts)
         codes = np.array([KIND_CODES.index(tm.kind) for tm in self.timings], dtype=np.int64)
+        sides = np.array(self._sides, dtype=np.int64)
         n = self._pending_rows
         block = SampleBlock(
             self.samples,
             t=np.arange(self.samples, self.samples + n, dtype=np.float64) * self.sample_time,
             segment=seg,
             kind=codes[seg],
+            side=sides[seg],
             **{name: np.concatenate([getattr(p, name) for _, p in parts])
                for name in ("s", "x", "dx", "ddx", "q", "dq", "ddq", "u", "v", "tilt")},
         )  # fmt: skip

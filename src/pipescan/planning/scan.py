@@ -19,6 +19,10 @@ from the first
 foot to its foot and ``v`` the distance along the sweep curve from the weld; for index moves and
 the simple path ``u`` follows the current weld parameter and ``v`` is constant.
 
+:func:`build_passes` gives one path per side of ``ScanSpec.sides`` (a plan over both sides of a
+weld): each is the path :func:`build_scan` gives for that side alone, so every side has the same
+feet and the same datum ``u = 0`` at the first foot (the sides share the weld line).
+
 When the weld cannot take the scan (a side it does not have, a start off the seam, a span
 beyond one turn, an offset or sweep leaving the part, a spacing the arc-length layer refuses),
 :func:`build_scan` raises :class:`~pipescan.errors.ParameterError` on the
@@ -32,8 +36,8 @@ References
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -45,7 +49,15 @@ from pipescan.geometry.welds import Side, Weld
 from pipescan.planning.scan_spec import Pattern, ScanSpec
 from pipescan.planning.segments import PathSegment, SegmentKind
 
-__all__ = ["Side", "ScanPath", "build_scan", "segment_length"]
+__all__ = [
+    "Side",
+    "ScanPath",
+    "build_passes",
+    "build_scan",
+    "check_sides",
+    "scan_sides",
+    "segment_length",
+]
 
 
 @dataclass(frozen=True)
@@ -156,8 +168,7 @@ def segment_length(curve: Curve) -> float:
 def _resolve(weld: Weld, spec: ScanSpec) -> tuple[Side, float, float, bool]:
     """Side, start, span and whether the span is a full closed turn; ParameterError on the
     ScanSpec field at fault if the weld cannot take them."""
-    side = spec.side if spec.side is not None else weld.sides[0]
-    side = weld.check_side(side)
+    side = scan_sides(weld, spec)[0]
     start = spec.start_angle if spec.start_angle is not None else weld.default_start
     weld.check_start(start)
     max_span = weld.max_span(start)
@@ -307,3 +318,64 @@ def build_scan(weld: Weld, spec: ScanSpec) -> ScanPath:
     if spec.pattern is Pattern.SIMPLE:
         return _simple(weld, spec, side, start, span)
     return _meander(weld, spec, side, start, span, full_turn)
+
+
+def scan_sides(weld: Weld, spec: ScanSpec) -> tuple[Side, ...]:
+    """The sides a spec scans, in order, each checked against the weld.
+
+    ``spec.sides`` when given, else the one side ``spec.side``, else the weld's first side.
+
+    Raises
+    ------
+    ParameterError
+        A side the weld does not have: on ``ScanSpec.side``, or on ``ScanSpec.sides[i]``.
+    """
+    if spec.sides is None:
+        return (weld.check_side(spec.side if spec.side is not None else weld.sides[0]),)
+    return check_sides(weld, spec.sides)
+
+
+def check_sides(weld: Weld, sides: Sequence[Side | str]) -> tuple[Side, ...]:
+    """The :class:`Side` named by each of ``sides`` (sides or their words), in order.
+
+    Raises
+    ------
+    ParameterError
+        ``ScanSpec.sides[i]``: the first that is not a side of this weld.
+    """
+    out = []
+    for i, side in enumerate(sides):
+        try:
+            out.append(weld.check_side(side))
+        except ParameterError as exc:
+            raise ParameterError("ScanSpec", "sides", exc.value, exc.rule, index=i) from None
+    return tuple(out)
+
+
+def build_passes(weld: Weld, spec: ScanSpec) -> tuple[ScanPath, ...]:
+    """The scan path of every side of ``spec`` on ``weld``, one per side, in order.
+
+    Each is what :func:`build_scan` gives for that side alone (its ``spec`` has ``side`` set
+    and no ``sides``): the sides share the weld line, the feet and the datum ``u = 0`` at the
+    first foot.
+
+    Parameters
+    ----------
+    weld : Weld
+    spec : ScanSpec
+        ``sides`` for several passes; without it the one side of :func:`build_scan`.
+
+    Returns
+    -------
+    tuple of ScanPath
+        One per side, at least one.
+
+    Raises
+    ------
+    ParameterError
+        As :func:`build_scan`; a side the weld does not have is named as ``ScanSpec.sides[i]``.
+    """
+    sides = scan_sides(weld, spec)
+    if spec.sides is None:
+        return (build_scan(weld, spec),)
+    return tuple(build_scan(weld, replace(spec, side=side, sides=None)) for side in sides)

@@ -1,14 +1,15 @@
-"""What to scan: the pattern, side, offsets and spacing of a scan."""
+"""What to scan: the pattern, side (or sides), offsets and spacing of a scan."""
 
 from __future__ import annotations
 
 import enum
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 from pipescan.errors import ParameterError
 from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
 from pipescan.geometry.welds import Side
-from pipescan.validation import set_choice, set_number
+from pipescan.validation import choice_rule, set_choice, set_number
 
 __all__ = ["Pattern", "ScanSpec"]
 
@@ -33,6 +34,10 @@ class ScanSpec:
     side : Side or None
         The side of the weld; ``None`` takes the weld's first side (``run``, ``above``, ``ccw``,
         ``pipe``). Checked against the weld by :func:`build_scan`.
+    sides : tuple of Side, or None
+        The sides of a plan over several sides, one pass each, in this order (words are taken
+        as their sides); at least one, none repeated, not given together with ``side``.
+        ``None``: the one side ``side``. Checked against the weld by :func:`build_passes`.
     offset : float [m]
         Probe offset ``c >= 0``: distance along the sweep curve from the weld to the path.
     sweep_length : float [m]
@@ -62,6 +67,7 @@ class ScanSpec:
 
     pattern: Pattern = Pattern.MEANDER
     side: Side | None = None
+    sides: tuple[Side, ...] | None = None
     offset: float = 0.01
     sweep_length: float = 0.10
     spacing: float = 0.03
@@ -75,6 +81,8 @@ class ScanSpec:
         set_choice(self, "pattern", Pattern)
         if self.side is not None:
             set_choice(self, "side", Side)
+        if self.sides is not None:
+            self._check_sides()
         set_choice(self, "spacing_mode", SpacingMode)
         method = set_choice(self, "method", ArcLengthMethod)
         set_number(self, "offset", ge=0.0, unit="m")
@@ -92,3 +100,31 @@ class ScanSpec:
             set_number(self, "start_angle")
         if self.span is not None:
             set_number(self, "span", gt=0.0)
+
+    def _check_sides(self) -> None:
+        """Store ``sides`` as a tuple of :class:`Side`; ParameterError on a bad one."""
+        given: object = self.sides
+        if isinstance(given, str | Side) or not isinstance(given, Iterable):
+            raise ParameterError("ScanSpec", "sides", given, "must be a sequence of sides")
+        items = list(given)
+        sides = []
+        for i, item in enumerate(items):
+            try:
+                sides.append(Side(item))
+            except (ValueError, TypeError):
+                rule = choice_rule(side.value for side in Side)
+                raise ParameterError("ScanSpec", "sides", item, rule, index=i) from None
+        words = [side.value for side in sides]
+        if not sides:
+            raise ParameterError("ScanSpec", "sides", words, "must name at least one side")
+        repeated = sorted({w for w in words if words.count(w) > 1}, key=words.index)
+        if repeated:
+            rule = f"must not repeat a side (repeated: {', '.join(repeated)})"
+            raise ParameterError("ScanSpec", "sides", words, rule)
+        if self.side is not None:
+            rule = (
+                f"must not be given together with ScanSpec.side = {self.side.value!r} "
+                "(sides for several passes, side for one)"
+            )
+            raise ParameterError("ScanSpec", "sides", words, rule)
+        object.__setattr__(self, "sides", tuple(sides))

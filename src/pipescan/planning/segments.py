@@ -2,7 +2,8 @@
 
 A scan is an ordered tuple of :class:`PathSegment`, each a curve traversed once from rest to
 rest over its whole parameter interval, in increasing parameter. Consecutive segments meet end
-to start. The trajectory layer adds the approach and retract moves around them.
+to start. The trajectory layer adds the approach and retract moves around them (and, between
+the passes of a plan over several sides, a pause at home).
 """
 
 from __future__ import annotations
@@ -27,6 +28,9 @@ class SegmentKind(enum.Enum):
     INDEX = "index"
     PATH = "path"
     RETRACT = "retract"
+    #: At rest at ``home`` between two passes (the probe remounted for the next side); last,
+    #: so that the codes of the other kinds stay what they were.
+    PAUSE = "pause"
 
 
 @runtime_checkable

@@ -1,7 +1,9 @@
 """The timeline of a scan: the pieces of motion in time order, each with its profile.
 
-A scan path (the ordered :class:`~pipescan.planning.segments.PathSegment` tuple of
-:func:`pipescan.planning.scan.build_scan`) is moved through in five parts, each from rest to rest:
+A plan is one or more passes (:class:`~pipescan.planning.passes.PassSpec`, one per side of the
+weld), one after the other. The scan path of a pass (the ordered
+:class:`~pipescan.planning.segments.PathSegment` tuple of :func:`pipescan.planning.scan.build_scan`)
+is moved through in five parts, each from rest to rest:
 
 1. approach: joint-space moves from ``home`` to the stand-off configuration, the inverse of the
    pose ``standoff`` metres off the surface along the outward normal above the first path point,
@@ -11,10 +13,13 @@ A scan path (the ordered :class:`~pipescan.planning.segments.PathSegment` tuple 
 4. lift-off: the straight line back up the normal at the last path point;
 5. retract: joint-space moves back to ``home``.
 
+Before a pass that needs the probe remounted, a pause: at rest at ``home`` for the pass's
+``pause_before`` (:func:`pause_piece`).
+
 Cartesian pieces are timed by a 1-D jerk-limited profile of their arc length, joint-space moves
 by a 4-DoF time-synchronized profile under the joint limits. The retract starts from the
 lift-off's end configuration, so it is timed once the lift-off has been sampled
-(:func:`retract_pieces`); every other piece is known before any sample is taken.
+(:func:`retract_pieces`); every other piece of a pass is known before any sample is taken.
 """
 
 from __future__ import annotations
@@ -41,6 +46,7 @@ __all__ = [
     "Timeline",
     "plan_timeline",
     "retract_pieces",
+    "pause_piece",
     "grid_range",
     "check_every_segment_sampled",
 ]
@@ -119,11 +125,12 @@ class Timeline:
     limits: Limits
     sample_time: float
 
-    def timing(self, i: int) -> SegmentTiming:
-        """The :class:`SegmentTiming` of piece ``i``."""
+    def timing(self, i: int, *, offset: float = 0.0, pass_index: int = 0) -> SegmentTiming:
+        """The :class:`SegmentTiming` of piece ``i``, its pass starting at ``offset`` [s]."""
         p = self.pieces[i]
         length = p.length if isinstance(p, CartesianPiece) else None
-        return SegmentTiming(p.kind, p.motion, float(self.starts[i]), p.duration, length)
+        start = float(offset + self.starts[i])
+        return SegmentTiming(p.kind, p.motion, start, p.duration, length, pass_index)
 
 
 def _limits(manipulator: Manipulator) -> Limits:
@@ -233,6 +240,17 @@ def retract_pieces(timeline: Timeline, q_end: FloatArray) -> tuple[JointPiece, .
     return tuple(JointPiece(SegmentKind.RETRACT, m) for m in moves)
 
 
+def pause_piece(home: FloatArray, duration: float) -> JointPiece:
+    """A pause of ``duration`` [s] at rest at ``home``: a joint-space piece that does not move.
+
+    Its profile holds every joint at ``home`` (zero rates) over ``[0, duration]``.
+    """
+    q = np.asarray(home, dtype=float)
+    zeros = np.zeros((q.shape[0], 1))
+    hold = MotionProfile(float(duration), q, q, zeros, zeros, q[:, None], zeros, zeros)
+    return JointPiece(SegmentKind.PAUSE, hold)
+
+
 def grid_range(start: float, end: float, sample_time: float, *, last: bool) -> tuple[int, int]:
     """Grid indices ``k0 <= k < k1`` of the samples ``k T_S`` in ``[start, end)``.
 
@@ -243,11 +261,14 @@ def grid_range(start: float, end: float, sample_time: float, *, last: bool) -> t
     return k0, max(k0, k1)
 
 
-def check_every_segment_sampled(timings: Sequence[SegmentTiming], sample_time: float) -> None:
+def check_every_segment_sampled(
+    timings: Sequence[SegmentTiming], sample_time: float, *, complete: bool = True
+) -> None:
     """Refuse a sample time so long that a segment falls between two grid points.
 
     Such a segment would be missing from the files and from every check, so the plan could pass
-    checks that were never made.
+    checks that were never made. ``complete``: ``timings`` ends with the plan's last segment
+    (which also takes the first sample at or after its end); else more segments follow.
 
     Raises
     ------
@@ -258,8 +279,12 @@ def check_every_segment_sampled(timings: Sequence[SegmentTiming], sample_time: f
     missing = [
         i
         for i, tm in enumerate(timings)
-        if np.subtract(*grid_range(tm.start, tm.start + tm.duration, sample_time,
-                                   last=i == n - 1)[::-1]) == 0  # fmt: skip
+        if np.subtract(
+            *grid_range(
+                tm.start, tm.start + tm.duration, sample_time, last=complete and i == n - 1
+            )[::-1]
+        )
+        == 0  # fmt: skip
     ]
     if missing:
         k = missing[0]

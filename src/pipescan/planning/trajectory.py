@@ -1,8 +1,9 @@
 """The timed trajectory of a scan: task and joint samples on one global time grid.
 
-:func:`build_trajectory` samples a scan path with its approach and retract (the timeline of
-:mod:`pipescan.planning.timeline`, sampled by :mod:`pipescan.planning.sampling`) and collects the
-blocks into one in-memory :class:`Trajectory`. Streaming consumers iterate a
+:func:`build_trajectory` samples the passes of a plan (a scan path per side), each with its
+approach and retract and the pause before it (the timeline of :mod:`pipescan.planning.timeline`,
+sampled by :mod:`pipescan.planning.sampling`) and collects the blocks into one in-memory
+:class:`Trajectory`. Streaming consumers iterate a
 :class:`~pipescan.planning.sampling.TrajectoryStream` instead and never hold the whole plan.
 
 All samples lie on the grid ``t = k T_S``; a sample belongs to the segment running at its time;
@@ -21,6 +22,7 @@ from pipescan.errors import InputError
 from pipescan.kinematics.manipulator import Manipulator
 from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.orientation import orientation_from_normal, tilt_angle
+from pipescan.planning.passes import PassSpec
 from pipescan.planning.samples import (
     KIND_CODES,
     MotionKind,
@@ -29,7 +31,7 @@ from pipescan.planning.samples import (
     concatenate_blocks,
 )
 from pipescan.planning.sampling import TrajectoryStream
-from pipescan.planning.segments import PathSegment, SegmentKind
+from pipescan.planning.segments import SegmentKind
 
 __all__ = [
     "KIND_CODES",
@@ -47,9 +49,9 @@ FloatArray = NDArray[np.float64]
 class Trajectory(SampleBlock):
     """A whole sampled scan trajectory: one :class:`SampleBlock` of every sample, from 0.
 
-    The per-sample arrays are those of :class:`SampleBlock` (``t, segment, kind, s, x, dx,
-    ddx, q, dq, ddq, u, v, tilt``, read-only; ``start`` is 0); the trajectory adds what is known
-    of each segment.
+    The per-sample arrays are those of :class:`SampleBlock` (``t, segment, kind, side, s, x,
+    dx, ddx, q, dq, ddq, u, v, tilt``, read-only; ``start`` is 0); the trajectory adds what is
+    known of each segment.
 
     Attributes
     ----------
@@ -65,6 +67,8 @@ class Trajectory(SampleBlock):
     motions : tuple of MotionKind
         How each segment moves: along a curve, or a joint-space move (when not given: a
         joint-space move where the segment has no length).
+    passes : tuple of int
+        The pass of each segment, from 0 (when not given: every segment in pass 0).
     """
 
     kinds: tuple[SegmentKind, ...]
@@ -73,12 +77,17 @@ class Trajectory(SampleBlock):
     segment_length: FloatArray
     sample_time: float
     motions: tuple[MotionKind, ...] = ()
+    passes: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:
-        if self.motions and len(self.motions) != len(self.kinds):
-            raise InputError(
-                f"Trajectory.motions: {len(self.motions)} given for {len(self.kinds)} segments"
-            )
+        for name in ("motions", "passes"):
+            given = getattr(self, name)
+            if given and len(given) != len(self.kinds):
+                raise InputError(
+                    f"Trajectory.{name}: {len(given)} given for {len(self.kinds)} segments"
+                )
+        if not self.passes:
+            object.__setattr__(self, "passes", (0,) * len(self.kinds))
         if not self.motions:
             motions = tuple(MotionKind.JOINT_SPACE if np.isnan(n) else MotionKind.CARTESIAN
                             for n in np.asarray(self.segment_length, dtype=float))  # fmt: skip
@@ -102,9 +111,10 @@ class Trajectory(SampleBlock):
     def timings(self) -> tuple[SegmentTiming, ...]:
         """The :class:`SegmentTiming` of every segment."""
         return tuple(
-            SegmentTiming(k, m, float(a), float(d), None if np.isnan(n) else float(n))
-            for k, m, a, d, n in zip(self.kinds, self.motions, self.segment_start,
-                                     self.segment_duration, self.segment_length, strict=True)
+            SegmentTiming(k, m, float(a), float(d), None if np.isnan(n) else float(n), p)
+            for k, m, a, d, n, p in zip(self.kinds, self.motions, self.segment_start,
+                                        self.segment_duration, self.segment_length, self.passes,
+                                        strict=True)
         )  # fmt: skip
 
     def blocks(self, rows: int = 65536) -> Iterator[SampleBlock]:
@@ -130,24 +140,26 @@ def collect_trajectory(
         segment_length=np.array([np.nan if tm.length is None else tm.length for tm in timings]),
         sample_time=sample_time,
         motions=tuple(tm.motion for tm in timings),
+        passes=tuple(tm.pass_index for tm in timings),
     )
 
 
 def build_trajectory(
     manipulator: Manipulator,
-    segments: Sequence[PathSegment],
+    passes: Sequence[PassSpec],
     motion: MotionSpec,
     *,
     progress: Callable[[int, int], None] | None = None,
 ) -> Trajectory:
-    """Time a scan path and sample it, with approach and retract, on the global grid.
+    """Time the passes of a plan and sample them, with approach, retract and pauses.
 
     Parameters
     ----------
     manipulator : Manipulator
         Kinematics and joint limits (the joint-space moves use the joint limits).
-    segments : sequence of PathSegment
-        The scan path in time order, consecutive segments meeting end to start.
+    passes : sequence of PassSpec
+        The passes in time order, each a scan path on one side and the pause before it
+        (:func:`pipescan.planning.passes.plan_passes`; one pass: ``(PassSpec(path),)``).
     motion : MotionSpec
         Path limits, sample time, home configuration and stand-off distance.
     progress : callable (done, total), optional
@@ -160,11 +172,11 @@ def build_trajectory(
     Raises
     ------
     InputError
-        No segments.
+        No passes, or a pause before the first.
     UnreachableError, SingularityError
         A path or stand-off pose the manipulator cannot reach regularly.
     ParameterError
         ``MotionSpec.sample_time`` so long that a segment gets no sample.
     """
-    stream = TrajectoryStream(manipulator, segments, motion, progress=progress)
+    stream = TrajectoryStream(manipulator, passes, motion, progress=progress)
     return collect_trajectory(stream, stream.timings, motion.sample_time)

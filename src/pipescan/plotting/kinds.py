@@ -21,6 +21,7 @@ KIND_COLOURS: dict[SegmentKind, str] = {
     SegmentKind.INDEX: "#ff7f0e",
     SegmentKind.PATH: "#2ca02c",
     SegmentKind.RETRACT: "#9467bd",
+    SegmentKind.PAUSE: "#bcbd22",
 }
 #: The kinds of the scan itself (not the moves from and to home).
 SCAN_KINDS: tuple[SegmentKind, ...] = (SegmentKind.SWEEP, SegmentKind.INDEX, SegmentKind.PATH)

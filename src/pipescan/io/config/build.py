@@ -20,6 +20,7 @@ from pipescan.kinematics import Design, JointLimits, Manipulator
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.plan_config import PlanConfig, TableValue
+from pipescan.planning.scan import check_sides, scan_sides
 from pipescan.planning.scan_spec import ScanSpec
 from pipescan.validation import choice_rule
 
@@ -126,13 +127,14 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
     args = _arguments(values)
     scan_args = args.get(ScanSpec, {})
     word = scan_args.pop("side", None)
+    words = scan_args.pop("sides", None)
     with _named_by_key():
         design = Design(**args.get(Design, {}))  # type: ignore[arg-type]
         limits = JointLimits(**args.get(JointLimits, {}))  # type: ignore[arg-type]
         manipulator = Manipulator(design, limits)
         weld: Weld = weld_class(**args.get(weld_class, {}))
-        side = weld.check_side(weld.sides[0] if word is None else word)  # type: ignore[arg-type]
-        scan = ScanSpec(side=side, **scan_args)  # type: ignore[arg-type]
+        scan = _scan_spec(weld, word, words, scan_args)
+        side = scan_sides(weld, scan)[0]
         motion = MotionSpec(**args.get(MotionSpec, {}))  # type: ignore[arg-type]
         checks = ChecksSpec(**args.get(ChecksSpec, {}))  # type: ignore[arg-type]
         tables = tables_as_used(weld, side, {Design: design, JointLimits: limits, ScanSpec: scan,
@@ -149,11 +151,27 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
         )
 
 
+def _scan_spec(weld: Weld, word: object, words: object, args: Arguments) -> ScanSpec:
+    """The scan spec of ``scan.side`` (a word or None) or ``scan.sides`` (words or None).
+
+    Without ``scan.sides`` the side is resolved here (the weld's first by default); each word
+    of ``scan.sides`` is checked against the weld, and the spec refuses repeats and both keys.
+    """
+    if words is None:
+        side = weld.check_side(weld.sides[0] if word is None else word)  # type: ignore[arg-type]
+        return ScanSpec(side=side, **args)  # type: ignore[arg-type]
+    sides = check_sides(weld, words)  # type: ignore[arg-type]
+    given = None if word is None else weld.check_side(word)  # type: ignore[arg-type]
+    return ScanSpec(side=given, sides=sides, **args)  # type: ignore[arg-type]
+
+
 def _as_used(value: object) -> TableValue:
     """A field's value as the report gives it: a word for a choice, a list for a vector."""
     if isinstance(value, enum.Enum):
         return str(value.value)
     if isinstance(value, tuple | list):
+        if all(isinstance(v, enum.Enum) for v in value):
+            return [str(v.value) for v in value]
         return [float(v) for v in value]
     if value is None or isinstance(value, str):
         return value
@@ -165,8 +183,9 @@ def tables_as_used(
 ) -> dict[str, dict[str, TableValue]]:
     """The inputs as used, keyed as in the file: every key of every table, defaults filled in.
 
-    ``scan.side``, ``scan.start_angle`` and ``scan.span`` are the values the scan takes (the
-    weld's first side, its default start, the largest span) where the file leaves them out.
+    ``scan.side``, ``scan.sides``, ``scan.start_angle`` and ``scan.span`` are the values the
+    scan takes (the weld's first side, that one side, its default start, the largest span)
+    where the file leaves them out; with ``scan.sides``, ``scan.side`` is the first of them.
 
     Parameters
     ----------
@@ -185,6 +204,8 @@ def tables_as_used(
         out[table] = {k.name: _as_used(getattr(objects[k.owner], k.parameter)) for k in KEYS[table]}
     scan = out["scan"]
     scan["side"] = side.value
+    sides = getattr(objects.get(ScanSpec), "sides", None)
+    scan["sides"] = [s.value for s in sides] if sides else [side.value]
     start = scan["start_angle"]
     if start is None:
         start = scan["start_angle"] = float(weld.default_start)

@@ -63,6 +63,8 @@ class Shape(enum.Enum):
     """A word from the values of the enum :attr:`Key.choices`; passed on as the member."""
     WORD = "word"
     """A string, checked by the domain object that takes it."""
+    WORDS = "words"
+    """A list of strings, checked by the domain object that takes it."""
 
 
 @dataclass(frozen=True)
@@ -144,6 +146,8 @@ class Key:
             return _numbers(self.dotted, value, self.length)
         if self.choices is not None:  # Shape.CHOICE
             return _choice(self.dotted, value, self.choices)
+        if self.shape is Shape.WORDS:
+            return _words(self.dotted, value)
         if not isinstance(value, str):  # Shape.WORD
             raise ConfigError(self.dotted, "must be a string", value=value)
         return value
@@ -171,6 +175,15 @@ def _numbers(key: str, value: object, length: int) -> list[object]:
     return [_number(key, v, i) for i, v in enumerate(value)]
 
 
+def _words(key: str, value: object) -> list[str]:
+    if not isinstance(value, list | tuple):
+        raise ConfigError(key, "must be a list of words", value=value)
+    for i, word in enumerate(value):
+        if not isinstance(word, str):
+            raise ConfigError(key, "must be a string", value=word, index=i)
+    return list(value)
+
+
 def _choice(key: str, value: object, choices: type[enum.Enum]) -> enum.Enum:
     for member in choices:
         if isinstance(value, str) and value == member.value:
@@ -194,6 +207,7 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
     "scan": (
         Key("scan", "pattern", ScanSpec, "pattern", Shape.CHOICE, choices=Pattern),
         Key("scan", "side", ScanSpec, "side", Shape.WORD, optional=True),
+        Key("scan", "sides", ScanSpec, "sides", Shape.WORDS, optional=True),
         Key("scan", "offset", ScanSpec, "offset"),
         Key("scan", "sweep_length", ScanSpec, "sweep_length"),
         Key("scan", "spacing", ScanSpec, "spacing"),
@@ -202,8 +216,7 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
         Key("scan", "span", ScanSpec, "span", optional=True),
         Key("scan", "spacing_mode", ScanSpec, "spacing_mode", Shape.CHOICE, choices=SpacingMode),
         Key("scan", "standoff", MotionSpec, "standoff"),
-        Key("scan", "arc_length_method", ScanSpec, "method", Shape.CHOICE,
-            choices=ArcLengthMethod),
+        Key("scan", "arc_length_method", ScanSpec, "method", Shape.CHOICE, choices=ArcLengthMethod),
     ),  # fmt: skip
     "motion": (  # MotionSpec.standoff is scan.standoff
         Key("motion", "speed", MotionSpec, "speed"),
@@ -211,6 +224,7 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
         Key("motion", "jerk", MotionSpec, "jerk"),
         Key("motion", "sample_time", MotionSpec, "sample_time"),
         Key("motion", "home", MotionSpec, "home", Shape.NUMBERS, 4),
+        Key("motion", "remount_time", MotionSpec, "remount_time"),
     ),
     "checks": tuple(_keys("checks", ChecksSpec)),
 }
