@@ -1,5 +1,8 @@
 """Sampling the timeline on the plan's global grid ``t = k T_S``, in bounded blocks.
 
+The passes of a plan (one per side) are sampled one after the other on the one grid, each with
+its pause at home before it; every sample carries its segment's kind and its pass's side.
+
 Path segments: ``s(t)`` from the jerk-limited profile, ``u(s)`` from the exact arc-length
 inversion, the task trajectory from the path derivatives (paper eq. 22: ``udot = sdot / |Phi'|``,
 ``uddot = (sddot - (Phi' . Phi'') udot^2 / |Phi'|) / |Phi'|``), ``phi`` and its rates from the
@@ -206,8 +209,9 @@ class TrajectoryStream:
 
     The passes are moved through in order, each from ``home`` back to ``home``, with its pause
     at ``home`` before it; segment indices run on over the whole plan. Iterate once. The
-    timings of the segments grow in :attr:`timings` as the iteration reaches them; after it,
-    :attr:`timings` holds every segment and :attr:`samples` the count.
+    timings of the segments (and their timed pieces, :attr:`pieces`) grow in :attr:`timings`
+    as the iteration reaches them; after it, :attr:`timings` holds every segment and
+    :attr:`samples` the count.
 
     Parameters
     ----------
@@ -266,6 +270,7 @@ class TrajectoryStream:
         self.rows = max(1, int(rows))
         self.progress = progress
         self.timings: list[SegmentTiming] = []
+        self.pieces: list[Piece] = []
         self.samples = 0
         self._sides: list[int] = []  # side code of each segment
         self._pending: list[tuple[int, _Samples]] = []
@@ -287,6 +292,7 @@ class TrajectoryStream:
         length = piece.length if isinstance(piece, CartesianPiece) else None
         self.timings.append(SegmentTiming(piece.kind, piece.motion, float(start), piece.duration,
                                           length, pass_index))  # fmt: skip
+        self.pieces.append(piece)
         self._sides.append(side)
         return len(self.timings) - 1
 
@@ -318,10 +324,10 @@ class TrajectoryStream:
                     self.progress(done, n_total)
             retract = retract_pieces(tl, state.q)
             n_total += len(retract) - 2
-            indices = []
-            for move in retract:
-                indices.append(self._add(move, clock, p, side))
-                clock += move.duration
+            starts = clock + np.concatenate([[0.0], np.cumsum([m.duration for m in retract])])
+            indices = [self._add(move, float(start), p, side)
+                       for move, start in zip(retract, starts[:-1], strict=True)]  # fmt: skip
+            clock = float(starts[-1])
             last_pass = p == n_passes - 1
             check_every_segment_sampled(self.timings, self.sample_time, complete=last_pass)
             for j, (index, move) in enumerate(zip(indices, retract, strict=True)):
