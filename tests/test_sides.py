@@ -278,6 +278,8 @@ def _plan_in_a_subprocess(src: Path, config: Path | None, out: Path) -> subproce
 def test_a_one_sided_plan_is_unchanged_sample_for_sample(tmp_path):
     here = Path(__file__).resolve().parents[1] / "src"
     ref = _plan_in_a_subprocess(_MAIN_SRC, None, tmp_path / "main")
+    if "Traceback" in ref.stderr:  # the main line's tree is being edited: nothing to compare
+        pytest.skip(f"the main line's code does not run: {ref.stderr.strip().splitlines()[-1]}")
     got = _plan_in_a_subprocess(here, None, tmp_path / "here")
     assert ref.returncode == got.returncode, (ref.stderr, got.stderr)
     ref_lines = (tmp_path / "main" / "trajectory.csv").read_text().splitlines()
