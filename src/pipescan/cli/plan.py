@@ -13,6 +13,7 @@ check, 1 if it violates one (files still written), 2 on bad input.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import contextlib
 import os
 import shutil
@@ -266,6 +267,11 @@ def _write_plan(
             sinks.append(keep)
         budget = _disk_budget(stage, binary=args.binary)
         streamed = planner.stream_plan(config, sinks, progress=progress, budget=budget)
+    from pipescan.io.config.report_keys import report_for_file
+
+    assert streamed.scan is not None  # the planner always resolves the scan
+    streamed = dataclasses.replace(streamed, report=report_for_file(streamed.report,
+                                                                    streamed.scan))  # fmt: skip
     written.append(out / "trajectory.csv")
     if args.binary:
         written.append(out / "trajectory.h5")
@@ -288,6 +294,40 @@ def _write_plan(
     return streamed
 
 
+def _sides_text(streamed: StreamedPlan) -> str:
+    """``run side``, or ``run and branch sides`` for a plan over several sides."""
+    words = [path.side.value for path in streamed.paths]
+    if len(words) == 1:
+        return f"{words[0]} side"
+    return f"{', '.join(words[:-1])} and {words[-1]} sides"
+
+
+def _coverage_lines(streamed: StreamedPlan) -> list[str]:
+    """The summary's coverage lines: per side the pitch, volume and skew, then combined."""
+    cov = streamed.coverage
+    if cov is None:
+        return []
+    checks = streamed.config.checks
+    lines = []
+    for side in cov.sides:
+        worst = side.max_pitch
+        pitch = "" if worst is None else (
+            f"max pitch {1e3 * worst[0]:.2f} mm (overlap {side.min_overlap:.3f}, at least "
+            f"{checks.min_overlap:g}), "
+        )  # fmt: skip
+        vol, _ = side.volume_min
+        skew, _ = side.skew_max
+        lines.append(
+            f"  coverage  {side.side}: {side.stations} stations, {pitch}volume >= "
+            f"{100 * vol:.1f} %, skew <= {skew:.1f} deg (mount {side.mount_deg:g} deg)"
+        )
+    if len(cov.sides) > 1:
+        vol, _ = cov.combined.volume_min
+        lines.append(f"  coverage  both sides: volume >= {100 * vol:.1f} % "
+                     f"(>= {100 * checks.min_volume_coverage:g} %)")  # fmt: skip
+    return lines
+
+
 def _summary(streamed: StreamedPlan, written: list[Path]) -> str:
     """A short human summary of a plan."""
     rep = streamed.report
@@ -297,7 +337,7 @@ def _summary(streamed: StreamedPlan, written: list[Path]) -> str:
     sp = rep.spacing
     lines = [
         f"pipescan plan: {cfg.weld.weld_type} weld, {cfg.scan.pattern.value} scan on the "
-        f"{cfg.side.value} side ({cfg.source})",
+        f"{_sides_text(streamed)} ({cfg.source})",
         f"  segments  {rep.segments} ({parts})",
         f"  duration  {rep.duration_s:.2f} s, {rep.samples} samples at "
         f"T_S = {cfg.motion.sample_time:g} s",
@@ -320,6 +360,7 @@ def _summary(streamed: StreamedPlan, written: list[Path]) -> str:
             f"  spacing   d = {sp['d_m']:.6g} m, e_abs = {sp['e_abs_m']:.3g} m "
             f"({sp['e_rel_pct']:.3g} %, {sp['method']})"
         )
+    lines.extend(_coverage_lines(streamed))
     if rep.ok:
         lines.append("  result    PASS: every check holds")
     else:

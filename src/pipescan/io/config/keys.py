@@ -71,6 +71,8 @@ class Shape(enum.Enum):
     """A word from the values of the enum :attr:`Key.choices`; passed on as the member."""
     WORD = "word"
     """A string, checked by the domain object that takes it."""
+    WORDS = "words"
+    """A list of strings, checked by the domain object that takes it."""
 
 
 @dataclass(frozen=True)
@@ -165,6 +167,8 @@ class Key:
             return _number(self.dotted, value)
         if self.choices is not None:  # Shape.CHOICE
             return _choice(self.dotted, value, self.choices)
+        if self.shape is Shape.WORDS:
+            return _words(self.dotted, value)
         if not isinstance(value, str):  # Shape.WORD
             raise ConfigError(self.dotted, "must be a string", value=value)
         return value
@@ -201,6 +205,15 @@ def _number_list(key: str, value: object, most: int) -> list[object]:
     return [_number(key, v, i) for i, v in enumerate(value)]
 
 
+def _words(key: str, value: object) -> list[str]:
+    if not isinstance(value, list | tuple):
+        raise ConfigError(key, "must be a list of words", value=value)
+    for i, word in enumerate(value):
+        if not isinstance(word, str):
+            raise ConfigError(key, "must be a string", value=word, index=i)
+    return list(value)
+
+
 def _choice(key: str, value: object, choices: type[enum.Enum]) -> enum.Enum:
     for member in choices:
         if isinstance(value, str) and value == member.value:
@@ -233,6 +246,7 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
     "scan": (
         Key("scan", "pattern", ScanSpec, "pattern", Shape.CHOICE, choices=Pattern),
         Key("scan", "side", ScanSpec, "side", Shape.WORD, optional=True),
+        Key("scan", "sides", ScanSpec, "sides", Shape.WORDS, optional=True),
         Key("scan", "offset", ScanSpec, "offset", Shape.NUMBER_OR_AUTO),
         Key("scan", "sweep_length", ScanSpec, "sweep_length", Shape.NUMBER_OR_AUTO),
         Key("scan", "spacing", ScanSpec, "spacing", Shape.NUMBER_OR_AUTO),
@@ -253,6 +267,7 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
         Key("motion", "jerk", MotionSpec, "jerk"),
         Key("motion", "sample_time", MotionSpec, "sample_time"),
         Key("motion", "home", MotionSpec, "home", Shape.NUMBERS, 4),
+        Key("motion", "remount_time", MotionSpec, "remount_time"),
     ),
     "checks": tuple(_keys("checks", ChecksSpec)),
 }

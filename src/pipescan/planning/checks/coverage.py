@@ -57,8 +57,9 @@ def _volume(coverage: Coverage, limit: float) -> Violation | None:
         message=(
             f"volume_coverage: {where}, station {k} (u = {u:.4g} m): the beam covers "
             f"{100 * value:.4g} % of the weld + HAZ cross-section < {100 * limit:.4g} %; "
-            f"{int(bad.sum())} of {bad.size} stations fail: a longer ScanSpec.sweep_length, another "
-            "ScanSpec.offset or ProbeSpec.angles_deg, or ScanSpec.sweep_length = \"auto\""
+            f"{int(bad.sum())} of {bad.size} stations fail: a longer ScanSpec.sweep_length, "
+            "another ScanSpec.offset or ProbeSpec.angles_deg, or ScanSpec.sweep_length = "
+            "\"auto\""
         ),
     )  # fmt: skip
 

@@ -126,7 +126,7 @@ def side_coverage(
     return SideCoverage(
         side=side.value, mount_deg=mount, footprint=probe.footprint, u=u, band=band,
         volume=volume_coverage(part, t, angles, band), v_levels=v_levels,
-        track_x=track_positions(p) if p.size else np.zeros((feet.size, v_levels.size)),
+        track_x=track_positions(p, closed) if p.size else np.zeros((feet.size, v_levels.size)),
         pitch=p, skew_deg=skew,
     )  # fmt: skip
 

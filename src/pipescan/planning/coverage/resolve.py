@@ -109,7 +109,8 @@ def resolve_scan(
     simple = spec.pattern is Pattern.SIMPLE
     out = spec
     if out.offset == AUTO:
-        c = min(_simple_offset(part, probe, t) for t in walls) if simple else auto_offset(part, probe)
+        c = (min(_simple_offset(part, probe, t) for t in walls) if simple
+             else auto_offset(part, probe))  # fmt: skip
         out = dataclasses.replace(out, offset=c)
     if out.sweep_length == AUTO:
         length = 0.10 if simple else max(

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+from pipescan.planning.checks.report import Jsonable
 from pipescan.planning.coverage.result import Coverage, SideCoverage
 
 __all__ = ["coverage_summary"]
 
-Summary = dict[str, object]
+Summary = dict[str, Jsonable]
 
 
 def _side(side: SideCoverage) -> Summary:
