@@ -36,12 +36,15 @@ def main(argv: list[str]) -> int:
         {
             # the paper's case: branch pipe r1 = 0.30 m on a run pipe r2 = 0.35 m
             "weld": {"type": "branch", "r1": 0.30, "r2": 0.35, "z0k": -0.80, "gamma": 0.0},
+            # a 20 mm wall, a 12.7 mm 60-degree shear-wave probe (the defaults, written out)
+            "part": {"wall_thickness": 0.020, "cap_width": 0.026, "haz_width": 0.006},
+            "probe": {"footprint": 0.0127, "angles_deg": [60.0]},
             "scan": {
                 "pattern": "meander",
-                "side": "run",
-                "offset": 0.010,  # c [m]
-                "sweep_length": 0.100,  # L [m]
-                "spacing": 0.030,  # d [m], arc length along the weld between sweeps
+                "sides": ["run", "branch"],  # both sides of the weld, a pass each
+                "offset": "auto",  # c [m]: the wedge clears the weld cap
+                "sweep_length": "auto",  # L [m]: the shortest sweep whose beam covers the weld
+                "spacing": "auto",  # d [m]: adjacent tracks overlap by scan.overlap
                 "span": 2 * math.pi if full else math.pi / 2,
                 "arc_length_method": "exact",
             },

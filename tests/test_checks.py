@@ -16,6 +16,8 @@ from pipescan.planning.segments import SegmentKind
 #: Explicit scan lengths (the scan keys default to "auto", which the path builder refuses).
 LENGTHS = {"offset": 0.01, "sweep_length": 0.10, "spacing": 0.03}
 
+#: A short scan whose coverage is left out of the way (a wide footprint, no volume target):
+#: these tests look at the motion's checks; the coverage checks have their own tests.
 BASE = {
     "weld": {"type": "circumferential"},
     "scan": {
@@ -25,6 +27,8 @@ BASE = {
         "offset": 0.01,
         "spacing": 0.03,
     },
+    "probe": {"footprint": 0.05},
+    "checks": {"min_volume_coverage": 0.0},
 }
 
 
@@ -249,7 +253,7 @@ def test_default_plans_keep_clear_of_the_pipes():
     from pipescan.planning.planner import plan_scan
 
     for weld in ("circumferential", "elbow", "branch"):
-        plan = plan_scan(config_from_dict({"weld": {"type": weld}, "scan": {"span": 1.0, **LENGTHS},
+        plan = plan_scan(config_from_dict({"weld": {"type": weld}, "scan": {"span": 1.0},
                                            "motion": {"sample_time": 0.02}}))  # fmt: skip
         assert plan.report.ok, plan.report.violations
         # the moves end at the stand-off pose, 20 mm off the surface (the last sample of a

@@ -190,16 +190,17 @@ def test_config_error_names_key():
     assert info.value.key == "scan.spacing"
 
 
-def test_builtin_default_is_the_paper_branch_weld_meandering_on_the_run_pipe():
+def test_builtin_default_is_the_paper_branch_weld_meandering_on_both_sides():
     cfg = load_config(None)
     assert isinstance(cfg.weld, BranchWeld)
     assert (cfg.weld.r1, cfg.weld.r2, cfg.weld.z0k, cfg.weld.gamma) == (0.30, 0.35, -0.80, 0.0)
     assert cfg.scan.pattern is Pattern.MEANDER and cfg.side is Side.RUN
-    assert cfg.scan.spacing == 0.03 and cfg.scan.resolution == 0.006
+    assert cfg.scan.sides == (Side.RUN, Side.BRANCH)
+    assert cfg.scan.spacing == cfg.scan.offset == cfg.scan.sweep_length == "auto"
     # the shipped default file states the model defaults (only weld.type is needed), but for
-    # the scan lengths, which it gives as numbers while the model's are "auto"
-    lengths = {"offset": 0.01, "sweep_length": 0.10, "spacing": 0.03}
-    assert config_from_dict({"weld": {"type": "branch"}, "scan": lengths}).tables == cfg.tables
+    # the sides, which it lists (the model's default is the weld's first side alone)
+    both = {"weld": {"type": "branch"}, "scan": {"sides": ["run", "branch"]}}
+    assert config_from_dict(both).tables == cfg.tables
 
 
 def test_every_key_has_a_default_except_weld_type():
@@ -458,6 +459,7 @@ def ring_weld(monkeypatch):
 
 def test_a_registered_weld_type_loads_with_its_keys(ring_weld):
     cfg = config_from_dict({"weld": {"type": "ring", "radius": 0.25, "cap_width": 0.03},
+                            "checks": {"min_volume_coverage": 0.0},  # the keys are tested here
                             "scan": {"span": 0.1, "sweep_length": 0.03, "offset": 0.01,
                                      "spacing": 0.03}})  # fmt: skip
     assert type(cfg.weld) is ring_weld

@@ -137,13 +137,17 @@ def test_a_simple_scan_needs_only_its_offset():
     assert len(path.segments) == 1
 
 
-def test_a_config_leaving_out_the_lengths_is_refused_when_planned():
-    from pipescan.io.config import as_config_error
+def test_a_config_leaving_out_the_spacing_gets_it_from_the_coverage_model():
     from pipescan.planning.planner import plan_scan
 
-    with pytest.raises(ParameterError) as info:
-        plan_scan(config_from_dict(_cfg(scan={"offset": 0.01, "sweep_length": 0.05})))
-    assert str(as_config_error(info.value)).startswith("scan.spacing = 'auto': resolve auto")
+    plan = plan_scan(config_from_dict(_cfg(scan={"offset": 0.01, "sweep_length": 0.07,
+                                                 "span": 0.3})))  # fmt: skip
+    assert plan.scan is not None and plan.scan.spacing != "auto"
+    assert (plan.scan.offset, plan.scan.sweep_length) == (0.01, 0.07)
+    side = plan.coverage.sides[0]
+    # the largest spacing whose max pitch is the footprint less the overlap, to 2e-3
+    assert side.max_pitch[0] == pytest.approx(0.0127 * 0.9, rel=2e-3)
+    assert side.max_pitch[0] <= 0.0127 * 0.9
 
 
 @pytest.mark.parametrize(

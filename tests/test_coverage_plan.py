@@ -20,7 +20,6 @@ from pipescan.cli import main
 CIRC = """
 [weld]
 type = "circumferential"
-radius = 0.1683
 [scan]
 span = {span}
 {scan}
@@ -37,7 +36,7 @@ def _plan(tmp_path, text, name="out"):
     out = tmp_path / name
     rc = main(["plan", str(cfg), "--no-plots", "-o", str(out)])
     report = json.loads((out / "report.json").read_text())
-    csv = pl.read_csv(out / "trajectory.csv")
+    csv = pl.read_csv(out / "trajectory.csv", infer_schema_length=None)
     return rc, report, csv
 
 
@@ -139,7 +138,6 @@ def test_seam_with_the_beam_along_the_weld_fails_on_skew(tmp_path):
     text = """
 [weld]
 type = "longitudinal"
-radius = 0.1683
 [scan]
 span = 0.1
 sides = ["cw"]

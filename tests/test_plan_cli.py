@@ -20,9 +20,6 @@ SMALL = """
 type = "branch"
 [scan]
 span = 0.15
-sweep_length = 0.03
-offset = 0.01
-spacing = 0.03
 {scan}
 [checks]
 {checks}
@@ -99,8 +96,8 @@ def test_plan_writes_pictures_and_animation_on_request(tmp_path, capsys, monkeyp
     monkeypatch.setattr(animation, "write_animation", fake_animation)
     cfg = tmp_path / "tiny.toml"
     cfg.write_text(
-        '[weld]\ntype = "circumferential"\n[scan]\npattern = "simple"\nspan = 0.05\noffset = 0.01\n'
-        "[motion]\nsample_time = 0.05\n"
+        '[weld]\ntype = "circumferential"\n[scan]\npattern = "simple"\nspan = 0.05\n'
+        "[probe]\nangles_deg = [35, 70]\n[motion]\nsample_time = 0.05\n"
     )
     out = tmp_path / "out"
     gif = tmp_path / "scan.gif"

@@ -12,9 +12,6 @@ from __future__ import annotations
 import csv
 import functools
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -40,13 +37,16 @@ from pipescan.planning.timeline import CartesianPiece, JointPiece
 
 REMOUNT = 2.5  # s, not a multiple of the sample time below
 TS = 0.01
+#: Explicit scan lengths (the specs' own defaults are "auto", which the planner resolves).
+NUMBERS = {"offset": 0.01, "sweep_length": 0.04, "spacing": 0.03}
 CASES = {"circumferential": ("above", "below"), "branch": ("run", "branch")}
 
 
 def _data(weld: str, sides, **motion) -> dict:
     return {
         "weld": {"type": weld},
-        "scan": {"sides": list(sides), "span": 0.25, "sweep_length": 0.04},
+        "scan": {"sides": list(sides), "span": 0.25, "sweep_length": 0.04, "offset": 0.01,
+                 "spacing": 0.03},
         "motion": {"sample_time": TS, "remount_time": REMOUNT, **motion},
     }
 
@@ -225,7 +225,7 @@ def test_the_planner_reports_every_pass():
     assert plan.path is plan.paths[0]
     assert plan.report.segments == plan.trajectory.segments == len(plan.trajectory.kinds)
     one = plan_scan(config_from_dict({**_data("circumferential", ()), "scan": {
-        "side": "below", "span": 0.25, "sweep_length": 0.04}}))  # fmt: skip
+        "side": "below", "span": 0.25, **NUMBERS}}))  # fmt: skip
     assert plan.report.path_length_m == pytest.approx(2 * one.report.path_length_m, rel=1e-12)
     assert plan.report.spacing == one.report.spacing
     assert plan.report.samples == len(plan.trajectory)
@@ -260,53 +260,18 @@ def test_pause_lasts_the_remount_time_in_either_order(remount, order):
     assert [tr.side_words()[0], tr.side_words()[-1]] == list(sides)
 
 
-# --------------------------------------------------------------------------------------------
-# one side: unchanged, sample for sample
-# --------------------------------------------------------------------------------------------
-
-_MAIN_SRC = Path("/work/main/src")
-
-
-def _plan_in_a_subprocess(src: Path, config: Path | None, out: Path) -> subprocess.CompletedProcess:
-    env = {**os.environ, "PYTHONPATH": str(src)}
-    args = [sys.executable, "-m", "pipescan", "plan", *([str(config)] if config else []),
-            "--no-plots", "-o", str(out)]  # fmt: skip
-    return subprocess.run(args, capture_output=True, text=True, env=env, timeout=300)
-
-
-@pytest.mark.skipif(not _MAIN_SRC.is_dir(), reason="needs the main line's sources")
-def test_a_one_sided_plan_is_unchanged_sample_for_sample(tmp_path):
-    here = Path(__file__).resolve().parents[1] / "src"
-    ref = _plan_in_a_subprocess(_MAIN_SRC, None, tmp_path / "main")
-    if "Traceback" in ref.stderr:  # the main line's tree is being edited: nothing to compare
-        pytest.skip(f"the main line's code does not run: {ref.stderr.strip().splitlines()[-1]}")
-    got = _plan_in_a_subprocess(here, None, tmp_path / "here")
-    assert ref.returncode == got.returncode, (ref.stderr, got.stderr)
-    ref_lines = (tmp_path / "main" / "trajectory.csv").read_text().splitlines()
-    got_lines = (tmp_path / "here" / "trajectory.csv").read_text().splitlines()
-    assert len(got_lines) == len(ref_lines) > 1000
-    assert got_lines[0] == ref_lines[0] + ",side"
-    for a, b in zip(ref_lines[1:], got_lines[1:], strict=True):
-        head, side = b.rsplit(",", 1)
-        assert head == a and side == "run"
-    ref_rep = json.loads((tmp_path / "main" / "report.json").read_text())
-    got_rep = json.loads((tmp_path / "here" / "report.json").read_text())
-    for key in ("duration_s", "samples", "segments", "path_length_m", "spacing", "violations",
-                "max_abs_dq", "min_d3_m", "max_tilt_deg"):  # fmt: skip
-        assert got_rep[key] == ref_rep[key], key
-
-
 def test_build_passes_of_one_side_is_build_scan():
     weld = BranchWeld()
-    spec = ScanSpec(side=Side.BRANCH, span=0.2)
+    spec = ScanSpec(side=Side.BRANCH, span=0.2, **NUMBERS)
     (path,) = build_passes(weld, spec)
     ref = build_scan(weld, spec)
     assert path.side is Side.BRANCH and len(path.segments) == len(ref.segments)
     np.testing.assert_array_equal(path.feet, ref.feet)
-    two = build_passes(weld, ScanSpec(sides=("branch", "run"), span=0.2))
+    two = build_passes(weld, ScanSpec(sides=("branch", "run"), span=0.2, **NUMBERS))
     assert [p.side for p in two] == [Side.BRANCH, Side.RUN]
     assert all(p.spec.sides is None for p in two)
-    assert build_scan(weld, ScanSpec(sides=(Side.BRANCH, Side.RUN), span=0.2)).side is Side.BRANCH
+    spec = ScanSpec(sides=(Side.BRANCH, Side.RUN), span=0.2, **NUMBERS)
+    assert build_scan(weld, spec).side is Side.BRANCH
 
 
 # --------------------------------------------------------------------------------------------
@@ -334,11 +299,11 @@ def test_scan_spec_refuses_bad_sides(kwargs, match):
 def test_a_side_the_weld_lacks_is_named_by_its_index():
     with pytest.raises(ParameterError, match=r"^ScanSpec\.sides\[1\] = 'run': must be a side of "
                        r"a circumferential weld \(valid sides: 'above', 'below'\)$"):  # fmt: skip
-        build_passes(CircumferentialWeld(), ScanSpec(sides=("above", "run")))
+        build_passes(CircumferentialWeld(), ScanSpec(sides=("above", "run"), **NUMBERS))
 
 
 def test_passes_refuse_bad_remounts_and_pauses():
-    path = build_scan(CircumferentialWeld(), ScanSpec(span=0.1))
+    path = build_scan(CircumferentialWeld(), ScanSpec(span=0.1, **NUMBERS))
     with pytest.raises(InputError, match="2 remount flags given for 1 passes"):
         plan_passes([path], [False, True], 1.0)
     with pytest.raises(InputError, match="the first pass cannot need a remount"):

@@ -24,7 +24,8 @@ from pipescan.planning.trajectory import collect_trajectory
 def _config(weld="branch"):
     return config_from_dict({"weld": {"type": weld}, "scan": {"span": 0.15, "sweep_length": 0.03,
                                                              "offset": 0.01, "spacing": 0.03},
-                             "motion": {"sample_time": 0.01}})  # fmt: skip
+                             "motion": {"sample_time": 0.01}, "probe": {"footprint": 0.05},
+                             "checks": {"min_volume_coverage": 0.0}})  # fmt: skip
 
 
 def _stream(rows, weld="branch"):
@@ -153,6 +154,6 @@ def test_check_trajectory_on_an_in_memory_trajectory_gives_the_plans_report():
     report = check_trajectory(
         plan.trajectory, cfg.manipulator, cfg.checks, path_length=plan.path.length,
         spacing=spacing_summary(plan.path, cfg.scan.method.value), inputs=cfg.tables,
-        part=cfg.weld,
+        part=cfg.weld, coverage=plan.coverage,
     )  # fmt: skip
     assert report.to_dict() == plan.report.to_dict()

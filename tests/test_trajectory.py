@@ -40,6 +40,10 @@ OFFSET, SWEEP = 0.01, 0.03
 #: Explicit scan lengths (the scan keys default to "auto", which the path builder refuses).
 LENGTHS = {"offset": 0.01, "sweep_length": 0.10, "spacing": 0.03}
 
+#: These tests look at the motion of short scans; coverage has its own tests. A wide footprint
+#: and no volume target keep the coverage checks out of the way.
+MOTION_ONLY = {"probe": {"footprint": 0.05}, "checks": {"min_volume_coverage": 0.0}}
+
 
 @functools.cache
 def planned(weld: str, side: str, pattern: str):
@@ -55,6 +59,7 @@ def planned(weld: str, side: str, pattern: str):
                 "spacing": 0.03,
             },
             "motion": {"speed": SPEED, "acceleration": ACCEL, "jerk": JERK, "sample_time": TS},
+            **MOTION_ONLY,
         }  # fmt: skip
     )
     return plan_scan(cfg)
@@ -412,6 +417,7 @@ def test_full_turn_from_any_start_keeps_theta1_inside_its_limits(start):
             "weld": {"type": "circumferential"},
             "scan": {"pattern": "simple", "start_angle": start, "offset": 0.01},
             "motion": {"sample_time": 0.02},
+            **MOTION_ONLY,
         }
     )
     plan = plan_scan(cfg)

@@ -40,6 +40,7 @@ from pipescan.geometry.welds import (
 from pipescan.geometry.welds.base import AffineOffset, Mesh, check_offsets, oriented
 from pipescan.kinematics import Manipulator
 from pipescan.planning.checks_spec import ChecksSpec
+from pipescan.planning.coverage.part import ProbeSpec
 from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.plan_config import PlanConfig
 from pipescan.planning.planner import plan_scan
@@ -150,7 +151,7 @@ class MitreWeld(Weld):
         self.check_side(side)
         return CylinderSurface(self.radius)
 
-    def sweep(self, side: Side, foot: float, v0: float, v1: float) -> Sweep:
+    def sweep(self, side: Side, foot: float, v0: float, v1: float, **_: object) -> Sweep:
         self.check_side(side)
         v0, v1 = check_offsets(v0, v1, "MitreWeld.sweep")
         lo, hi = min(v0, v1), max(v0, v1)
@@ -158,7 +159,7 @@ class MitreWeld(Weld):
         line = Line(base + lo * Z0, base + hi * Z0)
         return oriented(line, AffineOffset(lo, 1.0, 0.0), float(foot), v0, v1)
 
-    def offset_curve(self, side: Side, v: float, w0: float, w1: float) -> Curve:
+    def offset_curve(self, side: Side, v: float, w0: float, w1: float, **_: object) -> Curve:
         self.check_side(side)
         return ShiftedCurve(self.centreline, float(v) * Z0, w0, w1)
 
@@ -208,7 +209,8 @@ def test_a_registered_weld_type_plans_end_to_end(mitre):
         side=Side.ABOVE,
         scan=scan,
         motion=MotionSpec(),
-        checks=ChecksSpec(),
+        checks=ChecksSpec(min_volume_coverage=0.0),  # the motion is tested here, not coverage
+        probe=ProbeSpec(footprint=0.06),
     )
     plan = plan_scan(config)
     assert plan.report.ok, plan.report.violations

@@ -13,8 +13,8 @@ check, 1 if it violates one (files still written), 2 on bad input.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import contextlib
+import dataclasses
 import os
 import shutil
 import sys

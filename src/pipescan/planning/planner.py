@@ -170,14 +170,14 @@ def _run(
     manipulator = config.manipulator
     scan = resolve_scan(config.weld, config.scan, config.part, config.probe, config.checks)
     paths = build_passes(config.weld, scan)
-    coverage = measure(manipulator, paths, config.part, config.probe)
-    if remounts is None:  # a remount where the probe's mount changes between sides
-        mounts = [side.mount_deg for side in coverage.sides]
-        remounts = [i > 0 and mounts[i] != mounts[i - 1] for i in range(len(mounts))]
-    passes = plan_passes(paths, remounts, config.motion.remount_time)
     checks = PlanChecks(manipulator, config.checks, config.motion.sample_time, config.weld)
     motions: list[MotionKind] = []
     try:
+        coverage = measure(manipulator, paths, config.part, config.probe)
+        if remounts is None:  # a remount where the probe's mount changes between sides
+            mounts = [side.mount_deg for side in coverage.sides]
+            remounts = [i > 0 and mounts[i] != mounts[i - 1] for i in range(len(mounts))]
+        passes = plan_passes(paths, remounts, config.motion.remount_time)
         stream = TrajectoryStream(manipulator, passes, config.motion, progress=progress,
                                   budget=budget)  # fmt: skip
         for block in stream:

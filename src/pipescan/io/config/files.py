@@ -109,4 +109,19 @@ def example_config(weld_type: str, pattern: str = "meander") -> str:
     if marker not in text:  # pragma: no cover - guards the shipped files
         raise ConfigError("scan.pattern", f"example {weld_type}.toml has no '{marker}' line")
     # padded to the marker's width, so the line's comment stays in its column
-    return text.replace(marker, f'pattern = "{pattern}"'.ljust(len(marker)), 1)
+    text = text.replace(marker, f'pattern = "{pattern}"'.ljust(len(marker)), 1)
+    if pattern == Pattern.SIMPLE.value:  # a phased array: the sector reaches the volume
+        for line, new in _PHASED_ARRAY.items():
+            text = text.replace(line, new, 1)
+    return text
+
+
+#: The probe lines of a meander example and their phased-array values for a simple scan: one
+#: line along the weld examines the volume only through its sector, so the example takes a
+#: 35-70 degree shear-wave sector with a 10 mm elevation aperture.
+_PHASED_ARRAY = {
+    "footprint = 0.0127              # m, width one pass examines (a 12.7 mm element)":
+    "footprint = 0.010               # m, width one pass examines (10 mm elevation aperture)",
+    "angles_deg = [60.0]             # deg, refracted angle [b], or a sectorial range [b1, b2]":
+    "angles_deg = [35.0, 70.0]       # deg, the sector: one line covers the volume only through it",
+}

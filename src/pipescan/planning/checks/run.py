@@ -120,6 +120,7 @@ def check_trajectory(
     spacing: SpacingSummary | None = None,
     inputs: Mapping[str, Jsonable] | None = None,
     part: Part | None = None,
+    coverage: Coverage | None = None,
 ) -> Report:
     """Measure an in-memory trajectory against the joint limits and the checks' thresholds.
 
@@ -139,6 +140,9 @@ def check_trajectory(
     part : Part, optional
         The weld's pipes as solids, for the ``clearance`` check (reported as
         ``min_transit_clearance_m``); without it the check is skipped and the key is null.
+    coverage : Coverage, optional
+        The scan's coverage (:func:`pipescan.planning.coverage.evaluate.measure`), for the
+        coverage checks and the report's ``coverage``; without it both are left out.
 
     Returns
     -------
@@ -148,4 +152,5 @@ def check_trajectory(
     for block in trajectory.blocks():
         run.update(block, trajectory.motions)
     return run.report(duration=trajectory.duration, segments=trajectory.segments,
-                      path_length=path_length, spacing=spacing, inputs=inputs)  # fmt: skip
+                      path_length=path_length, spacing=spacing, inputs=inputs,
+                      coverage=coverage)  # fmt: skip
