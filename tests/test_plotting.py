@@ -36,6 +36,9 @@ _SIZES = {
     "joints.png": (1650, 1100),
     "margins.png": (1650, 1100),
     "spacing.png": (1210, 550),
+    "coverage-run.png": (1540, 660),
+    "coverage-above.png": (1540, 660),
+    "cross-section.png": (1540, 880),
 }
 
 
@@ -69,10 +72,11 @@ def _check_png(path, size):
 def test_meander_figures_are_real_pngs(meander_plan, tmp_path):
     out = tmp_path / "pics"
     written = write_plan_figures(meander_plan, out)
-    assert [p.name for p in written] == ["scene.png", "joints.png", "margins.png", "spacing.png"]
+    assert [p.name for p in written] == ["scene.png", "joints.png", "margins.png", "spacing.png",
+                                         "coverage-run.png", "cross-section.png"]  # fmt: skip
     for p in written:
         _check_png(p, _SIZES[p.name])
-    assert sorted(p.name for p in out.iterdir()) == sorted(_SIZES)  # no temp files left
+    assert sorted(p.name for p in out.iterdir()) == sorted(p.name for p in written)  # no temp
 
 
 def _figure_texts(fig):
@@ -106,7 +110,8 @@ def test_pictures_into_a_file_path_is_bad_input(simple_plan, tmp_path):
 
 def test_simple_scan_has_no_spacing_figure(simple_plan, tmp_path):
     written = write_plan_figures(simple_plan, tmp_path)
-    assert [p.name for p in written] == ["scene.png", "joints.png", "margins.png"]
+    assert [p.name for p in written] == ["scene.png", "joints.png", "margins.png",
+                                         "coverage-above.png", "cross-section.png"]  # fmt: skip
     for p in written:
         _check_png(p, _SIZES[p.name])
 

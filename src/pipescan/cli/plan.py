@@ -40,7 +40,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="plan a weld scan: trajectory.csv, report.json and pictures",
         description=(
             "Plan the scan of CONFIG (the built-in default -- the paper's branch weld, "
-            "meandering scan on the run pipe -- without it). Exit 0: every check passes; "
+            "meandering scans on both sides -- without it). Exit 0: every check passes; "
             "1: the plan violates a check (files still written); 2: bad input (no files)."
         ),
     )

@@ -15,6 +15,8 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from pipescan.errors import InputError
 from pipescan.plotting.canvas import new_figure, paused_gc, save_figure
 from pipescan.plotting.coverage_map import coverage_map_figure, write_coverage_map
@@ -26,6 +28,8 @@ from pipescan.plotting.scene import SCENE_POSES, pose_indices, scene_figure
 from pipescan.plotting.spacing import spacing_figure
 
 if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
     from pipescan.planning.planner import Plan
 
 __all__ = [
@@ -51,7 +55,10 @@ def write_plan_figures(plan: Plan, out_dir: str | os.PathLike[str]) -> list[Path
 
     Files: ``scene.png`` (3D scene), ``joints.png`` (joint positions, speeds, accelerations
     against time with limits), ``margins.png`` (singularity margins and probe tilt with
-    thresholds) and, for meandering scans, ``spacing.png`` (sweep spacing error per gap).
+    thresholds), for meandering scans ``spacing.png`` (sweep spacing error per gap), and, when
+    the plan has its coverage, ``coverage-<side>.png`` per side (the coverage map) and
+    ``cross-section.png`` (the weld + HAZ cross-section at the station of least combined
+    volume coverage).
 
     Parameters
     ----------
@@ -88,4 +95,31 @@ def _write_all(plan: Plan, out: Path) -> list[Path]:
     fig = spacing_figure(plan)
     if fig is not None:
         written.append(save_figure(fig, out / "spacing.png"))
+    cov = plan.coverage
+    if cov is not None:
+        part = plan.config.part
+        for side in cov.sides:
+            fig = coverage_map_figure(side, part=part)
+            written.append(save_figure(fig, out / f"coverage-{side.side}.png"))
+        written.append(save_figure(_worst_section(plan), out / "cross-section.png"))
     return written
+
+
+def _worst_section(plan: Plan) -> Figure:
+    """The cross-section at the station of least combined coverage (both sides' beams)."""
+    from pipescan.planning.coverage.evaluate import thickness_of
+
+    cov = plan.coverage
+    assert cov is not None
+    first = cov.sides[0]
+    _, u = cov.combined.volume_min
+    k = int(np.argmin(np.abs(first.u - u)))
+    other = None
+    if len(cov.sides) > 1:
+        second = cov.sides[1]
+        other = second.band[int(np.argmin(np.abs(second.u - u)))]
+    names = " and ".join(s.side for s in cov.sides)
+    title = f"Weld + HAZ cross-section at the least covered station: u = {u:.3f} m ({names})"
+    t = thickness_of(plan.config.part, plan.paths[0].side)
+    return cross_section_figure(plan.config.part, plan.config.probe, t, first.band[k],
+                                other_band=other, title=title)  # fmt: skip
