@@ -75,8 +75,12 @@ CATALOGUE = [
     ("negative sample time", _toml(extra="[motion]\nsample_time = -0.01"), r"motion\.sample_time"),
     ("zero jerk", _toml(extra="[motion]\njerk = 0.0"), r"motion\.jerk = 0\.0: must be > 0"),
     ("sweep past the side of the run pipe",
-     _toml(weld="branch", span=0.1).replace("sweep_length = 0.03", "sweep_length = 0.5"),
+     _toml(weld="branch", span=0.1, scan_keys='sweep_geometry = "paper"').replace(
+         "sweep_length = 0.03", "sweep_length = 0.5"),
      r"scan\.sweep_length = 0\.5: with the offset 0\.01 m, .*side of the run"),
+    ("normal sweep past the bottom of the run pipe",
+     _toml(weld="branch", span=0.1).replace("sweep_length = 0.03", "sweep_length = 0.8"),
+     r"scan\.sweep_length = 0\.8: with the offset 0\.01 m, .*bottom of the run pipe"),
     ("offset past the elbow's end", _toml(weld="elbow", scan_keys='side = "elbow"\noffset = 0.3'),
      r"scan\.offset = 0\.3: .*past its end"),
     ("start off the seam", _toml(weld="longitudinal", scan_keys="start_angle = -0.9", span=0.05),

@@ -30,6 +30,7 @@ from pipescan.geometry.welds import (
     ElbowWeld,
     LongitudinalWeld,
     Side,
+    SweepGeometry,
 )
 from pipescan.planning.scan import ScanPath, build_scan
 from pipescan.planning.scan_spec import Pattern, ScanSpec
@@ -38,8 +39,11 @@ from pipescan.planning.segments import SegmentKind
 
 def _spec(**kwargs) -> ScanSpec:
     """A ScanSpec with numeric lengths (the fields default to "auto", which build_scan refuses):
-    offset 0.01, sweep length 0.10 and spacing 0.03 m unless given."""
-    return ScanSpec(**{"offset": 0.01, "sweep_length": 0.10, "spacing": 0.03, **kwargs})
+    offset 0.01, sweep length 0.10 and spacing 0.03 m unless given, and the paper's sweep
+    geometry, whose curves these tests check (the normal sweeps are tested below and in
+    test_weld_geometry.py)."""
+    return ScanSpec(**{"offset": 0.01, "sweep_length": 0.10, "spacing": 0.03,
+                       "sweep_geometry": SweepGeometry.PAPER, **kwargs})  # fmt: skip
 
 
 def spline_tol(weld, side) -> float:
@@ -134,7 +138,7 @@ def check_path(path: ScanPath, n_checked: int = 12) -> None:
 @pytest.mark.parametrize("case", CASES, ids=case_id)
 def test_every_weld_side_and_pattern(case, pattern):
     weld, side = case
-    spec = ScanSpec(pattern=pattern, side=side, offset=0.008, sweep_length=0.04, spacing=0.05)
+    spec = _spec(pattern=pattern, side=side, offset=0.008, sweep_length=0.04, spacing=0.05)
     path = build_scan(weld, spec)
     assert path.side is side
     check_path(path, n_checked=6)
@@ -322,6 +326,7 @@ def test_random_scans_keep_their_properties(case, pattern, mode, c, length, d, s
         start_angle=start_v,
         span=span_v,
         spacing_mode=mode,
+        sweep_geometry=SweepGeometry.PAPER,  # the curves check_path checks
     )
     try:
         path = build_scan(weld, spec)
@@ -330,3 +335,35 @@ def test_random_scans_keep_their_properties(case, pattern, mode, c, length, d, s
         assert isinstance(weld, BranchWeld | ElbowWeld) and side in (Side.RUN, Side.ELBOW)
         return
     check_path(path, n_checked=3)
+
+
+@pytest.mark.parametrize("side", [Side.RUN, Side.BRANCH])
+def test_normal_meander_on_the_tee_leaves_the_weld_at_right_angles(side):
+    """The planned sweeps of the normal geometry: each leaves the weld perpendicular to it, and
+    its far end lies at the sweep length from the weld (brute force over a fine polyline of
+    the weld's unrolled image on the side's cylinder)."""
+    weld = BranchWeld()
+    path = build_scan(weld, _spec(side=side, span=1.2, sweep_geometry=SweepGeometry.NORMAL))
+    sweeps = [seg for seg in path.segments if seg.kind is SegmentKind.SWEEP]
+    assert len(sweeps) == len(path.feet) >= 10
+    w = np.linspace(0.0, 2 * np.pi, 400001)
+    line = weld.centreline.point(w)
+    if side is Side.RUN:  # unroll V2: axial position and arc around its axis
+        def unroll(p):
+            t = p[..., 0] * -np.sin(weld.gamma) + p[..., 1] * np.cos(weld.gamma)
+            x = p[..., 0] * np.cos(weld.gamma) + p[..., 1] * np.sin(weld.gamma)
+            return np.stack([t, weld.r2 * np.arctan2(p[..., 2] - weld.z0k, x)], axis=-1)
+    else:  # unroll V1: arc around z0 and height
+        def unroll(p):
+            return np.stack([weld.r1 * np.arctan2(p[..., 1], p[..., 0]), p[..., 2]], axis=-1)
+    flat = unroll(line)
+    for seg, foot in zip(sweeps[::3], path.feet[::3], strict=False):
+        a, b = seg.curve.interval
+        ends = unroll(seg.curve.point(np.array([a, b])))
+        near = np.linalg.norm(flat - ends[:, None, :], axis=-1).min(axis=1)
+        np.testing.assert_allclose(sorted(near), [0.01, 0.11], atol=2e-6)
+        k = int(np.argmin(np.abs(w - foot)))
+        tangent = flat[k + 1] - flat[k - 1]
+        direction = ends[1] - ends[0]
+        cos = abs(tangent @ direction) / np.linalg.norm(tangent) / np.linalg.norm(direction)
+        assert cos < 1e-4

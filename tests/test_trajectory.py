@@ -57,6 +57,9 @@ def planned(weld: str, side: str, pattern: str):
                 "offset": OFFSET,
                 "sweep_length": SWEEP,
                 "spacing": 0.03,
+                # the paper's sweep curves, which the geometry tests below check (the normal
+                # sweeps are checked in test_scan.py and test_weld_geometry.py)
+                "sweep_geometry": "paper",
             },
             "motion": {"speed": SPEED, "acceleration": ACCEL, "jerk": JERK, "sample_time": TS},
             **MOTION_ONLY,

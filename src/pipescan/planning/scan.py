@@ -201,8 +201,9 @@ def _resolve(weld: Weld, spec: ScanSpec) -> tuple[Side, float, float, bool]:
 
 def _simple(weld: Weld, spec: ScanSpec, side: Side, start: float, span: float) -> ScanPath:
     c = float(spec.offset)
-    weld.check_extent(side, c, start, start + span, "offset")
-    curve = weld.offset_curve(side, c, start, start + span)
+    g = spec.sweep_geometry
+    weld.check_extent(side, c, start, start + span, "offset", geometry=g)
+    curve = weld.offset_curve(side, c, start, start + span, geometry=g)
     segment = PathSegment(
         kind=SegmentKind.PATH,
         curve=curve,
@@ -245,9 +246,10 @@ def _meander(
 ) -> ScanPath:
     c, length = float(spec.offset), float(spec.sweep_length)
     far = c + length
-    weld.check_extent(side, c, start, start + span, "offset")
+    g = spec.sweep_geometry
+    weld.check_extent(side, c, start, start + span, "offset", geometry=g)
     try:
-        weld.check_extent(side, far, start, start + span, "sweep_length")
+        weld.check_extent(side, far, start, start + span, "sweep_length", geometry=g)
     except ParameterError as exc:  # name the sweep length as given, beside the offset
         raise ParameterError(
             "ScanSpec", "sweep_length", length, f"with the offset {c!r} m, {exc.rule}"
@@ -269,7 +271,7 @@ def _meander(
     for k, foot in enumerate(feet):
         if k > 0:
             v_idx = far if k % 2 == 1 else c
-            curve = weld.offset_curve(side, v_idx, float(feet[k - 1]), float(foot))
+            curve = weld.offset_curve(side, v_idx, float(feet[k - 1]), float(foot), geometry=g)
             segments.append(
                 PathSegment(
                     kind=SegmentKind.INDEX,
@@ -283,7 +285,7 @@ def _meander(
                 )
             )
         v0, v1 = (c, far) if k % 2 == 0 else (far, c)
-        sweep = weld.sweep(side, float(foot), v0, v1)
+        sweep = weld.sweep(side, float(foot), v0, v1, geometry=g)
         segments.append(
             PathSegment(
                 kind=SegmentKind.SWEEP,
