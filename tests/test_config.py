@@ -141,10 +141,15 @@ CATALOGUE = [
      r"motion\.sample_time = 1e-12: .* samples, more than the .* samples whose files fit in half"),
     ("tiny path jerk: too many samples", _toml(extra="[motion]\njerk = 1e-30"),
      r"motion\.sample_time = .*samples, more than the .*motion\.jerk"),
-    # a sweep length typed in millimetres (30 km sweeps): named as a unit slip, at once
-    ("sweep length in millimetres",
+    # sweep lengths no arm reaches: named as a unit slip, at once, with the unit where it fits
+    ("sweep length of 30 km",
      _toml(span=0.1).replace("sweep_length = 0.03", "sweep_length = 30000.0"),
-     r"motion\.sample_time = .*a scan path of .* m\).*in metres \(scan\.sweep_length"),
+     r"^pipescan: error: scan\.sweep_length = 30000\.0: with the offset 0\.01 m, a sweep reaching "
+     r"30000 m from the weld is longer than the arm reaches across \(3\.14 m\), too long to be "
+     r"metres; lengths are in metres$"),
+    ("sweep length in millimetres",
+     _toml(span=0.1).replace("sweep_length = 0.03", "sweep_length = 100"),
+     r"^pipescan: error: scan\.sweep_length = 100: .* did you mean 0\.1 m \(100 mm\)\?$"),
 ]  # fmt: skip
 
 

@@ -4,9 +4,13 @@
 d3 [m], theta4 [rad]``; ``pipescan ik X Y Z PHI`` prints the configuration of a pose
 ``X, Y, Z [m], phi [rad]`` on one branch (``--branch SV SD``, default ``1 1``) or on all four
 (``--all``). Revolute angles of ``ik`` are the ``2 pi``-equivalents nearest the home
-configuration (the home of ``--config CONFIG``, else the default home). Both print the
-singularity margins and whether the joint limits hold; ``--json`` prints the same as one JSON
-object. Bad input: one line on stderr, exit 2.
+configuration (the home of ``--config CONFIG``, else the default home) among those within the
+joint's limits, if any. Both print the singularity margins and whether the joint limits hold;
+``--json`` prints the same as one JSON object. An angle may be written ``pi`` or as an
+expression of numbers and ``pi`` (``pi/2``, ``-3*pi/4``); with ``--deg`` every angle, in and
+out, is in degrees (``d3`` and the position stay in metres). ``ik`` exits 1, naming the limit
+each branch breaks, when no solution it reports lies within the joint limits. Bad input: one
+line on stderr, exit 2.
 
 Start-up: building the parser imports nothing but the standard library; a command imports
 numpy and the kinematics when it runs, and the config layer only with ``--config``.
@@ -15,8 +19,10 @@ numpy and the kinematics when it runs, and the config layer only with ``--config
 from __future__ import annotations
 
 import argparse
+import ast
 import json
 import math
+import re
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, TypedDict
 
@@ -76,34 +82,104 @@ def _finite(name: str, value: float) -> float:
     return value
 
 
-def _fmt(value: float, unit: str) -> str:
+_ARITHMETIC = (ast.Expression, ast.Constant, ast.BinOp, ast.UnaryOp, ast.Name, ast.Load,
+               ast.Add, ast.Sub, ast.Mult, ast.Div, ast.USub, ast.UAdd)  # fmt: skip
+
+
+def _pi_expression(text: str) -> float | None:
+    """The value of ``text`` if it is arithmetic (``+ - * /``) of numbers and ``pi``, else None."""
+    try:
+        tree = ast.parse(text.strip(), mode="eval")
+    except SyntaxError:
+        return None
+    for node in ast.walk(tree):
+        if not isinstance(node, _ARITHMETIC):
+            return None
+        if isinstance(node, ast.Name) and node.id != "pi":
+            return None
+        if isinstance(node, ast.Constant) and type(node.value) not in (int, float):
+            return None
+    try:
+        value = eval(compile(tree, "<angle>", "eval"), {"__builtins__": {}}, {"pi": math.pi})
+    except (ZeroDivisionError, OverflowError):
+        return None
+    return float(value)
+
+
+def _number(name: str, text: str, unit: str, degrees: bool) -> float:
+    """A positional argument as a finite number in its unit (an angle: radians, or degrees
+    with ``--deg``); an angle in radians may be written with ``pi``."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = None
+    if value is None and unit == "rad" and not degrees:
+        value = _pi_expression(text)
+    if value is None:
+        if unit != "rad":
+            how = "a number in metres"
+        elif degrees:
+            how = "a number of degrees (with --deg angles are degrees: 180, not pi)"
+        else:
+            how = "a number of radians, pi, or arithmetic of them such as pi/2 or -3*pi/4"
+        raise InputError(f"{name} = {text!r}: not a number; write {how}")
+    return _finite(name, value)
+
+
+def _fmt(value: float, unit: str, degrees: bool = False) -> str:
     value = round(float(value), 12) + 0.0  # no "-0.000000000"
+    if unit == "rad" and degrees:
+        return f"{math.degrees(value): .9f} deg ({value: .9f} rad)"
     if unit == "rad":
         return f"{value: .9f} rad ({math.degrees(value): .4f} deg)"
     return f"{value: .9f} m"
 
 
-def _limit_report(manipulator: Manipulator, q: Sequence[float]) -> list[str]:
-    """Names of the joints outside their position range."""
+def _limit_report(manipulator: Manipulator, q: Sequence[float], degrees: bool) -> list[str]:
+    """The joints outside their position range, each with its value and range (revolute
+    joints in degrees with ``degrees``)."""
     from pipescan.kinematics import JOINT_NAMES
 
     lim = manipulator.limits
-    return [
-        f"{name} = {q[j]:.6g} outside [{lim.position_min[j]:g}, {lim.position_max[j]:g}]"
-        for j, name in enumerate(JOINT_NAMES)
-        if not lim.position_min[j] <= q[j] <= lim.position_max[j]
-    ]
+    out = []
+    for j, name in enumerate(JOINT_NAMES):
+        lo, hi, v = lim.position_min[j], lim.position_max[j], q[j]
+        if lo <= v <= hi:
+            continue
+        if degrees and _JOINT_UNITS[j] == "rad":
+            lo, hi, v = math.degrees(lo), math.degrees(hi), math.degrees(v)
+            out.append(f"{name} = {v:.6g} deg outside [{lo:.6g}, {hi:.6g}] deg")
+        else:
+            out.append(f"{name} = {v:.6g} outside [{lo:g}, {hi:g}]")
+    return out
 
 
-def _describe(manipulator: Manipulator, q: NDArray[np.float64]) -> Configuration:
-    """Everything the commands report about one configuration ``q`` (shape ``(4,)``)."""
+def _within_limits(manipulator: Manipulator, q: NDArray[np.float64], home: Home) -> None:
+    """Turn each revolute angle of ``q`` outside its limits by whole turns into them, to the
+    equivalent nearest ``home``, where one lies within them (in place)."""
+    lim = manipulator.limits
+    for j in (0, 1, 3):
+        lo, hi = lim.position_min[j], lim.position_max[j]
+        if lo <= q[j] <= hi:
+            continue
+        turns = [k for k in range(math.ceil((lo - q[j]) / math.tau),
+                                  math.floor((hi - q[j]) / math.tau) + 1)]  # fmt: skip
+        if turns:
+            q[j] = min((q[j] + k * math.tau for k in turns), key=lambda v: abs(v - home[j]))
+
+
+def _describe(
+    manipulator: Manipulator, q: NDArray[np.float64], degrees: bool = False
+) -> Configuration:
+    """Everything the commands report about one configuration ``q`` (shape ``(4,)``; the
+    limit violations' angles in degrees with ``degrees``)."""
     from pipescan.kinematics import JOINT_NAMES, TASK_NAMES, SingularityType, classify
     from pipescan.kinematics.singularity import joint_margins
 
     x = manipulator.forward(q)
     d3m, rhom = joint_margins(manipulator.design, q)
     kind = SingularityType(int(classify(manipulator.design, q)))
-    outside = _limit_report(manipulator, [float(v) for v in q])
+    outside = _limit_report(manipulator, [float(v) for v in q], degrees)
     return {
         # "+ 0.0" turns a negative zero into 0.0 in the printed and JSON output
         "q": {name: float(v) + 0.0 for name, v in zip(JOINT_NAMES, q, strict=True)},
@@ -117,9 +193,29 @@ def _describe(manipulator: Manipulator, q: NDArray[np.float64]) -> Configuration
     }
 
 
-def _print_values(values: Mapping[str, float], units: Sequence[str], indent: str = "  ") -> None:
+def _print_values(
+    values: Mapping[str, float], units: Sequence[str], degrees: bool, indent: str = "  "
+) -> None:
     for (name, value), unit in zip(values.items(), units, strict=True):
-        print(f"{indent}{name:<7}= {_fmt(value, unit)}")
+        print(f"{indent}{name:<7}= {_fmt(value, unit, degrees)}")
+
+
+def _in_degrees(values: Mapping[str, float], units: Sequence[str]) -> dict[str, float]:
+    """``values`` with every angle in degrees."""
+    return {
+        name: math.degrees(v) + 0.0 if unit == "rad" else v
+        for (name, v), unit in zip(values.items(), units, strict=True)
+    }
+
+
+def _as_json(info: Configuration, degrees: bool) -> Configuration:
+    """``info`` as ``--json`` prints it: with ``--deg`` its angles in degrees."""
+    if not degrees:
+        return info
+    out = dict(info)
+    out["q"] = _in_degrees(info["q"], _JOINT_UNITS)
+    out["x"] = _in_degrees(info["x"], _TASK_UNITS)
+    return out  # type: ignore[return-value]
 
 
 def _print_status(info: Configuration, indent: str = "  ") -> None:
@@ -133,25 +229,30 @@ def _print_status(info: Configuration, indent: str = "  ") -> None:
         print(f"{indent}joint limits: outside ({'; '.join(info['limit_violations'])})")
 
 
-def _arguments(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
-    """The four positional numbers of a command, each finite."""
+def _arguments(args: argparse.Namespace, names: Sequence[str], units: Sequence[str]) -> list[float]:
+    """The four positional numbers of a command, each finite, its angles in radians."""
     given = vars(args)
-    return [_finite(n, float(given[n])) for n in names]
+    values = [_number(n, given[n], u, args.deg) for n, u in zip(names, units, strict=True)]
+    if args.deg:
+        values = [math.radians(v) if u == "rad" else v for v, u in zip(values, units, strict=True)]
+    return values
 
 
 def _run_fk(args: argparse.Namespace) -> int:
     import numpy as np
 
     manipulator, _ = _manipulator(args.config)
-    q = np.array(_arguments(args, ("Q1", "Q2", "Q3", "Q4")))
-    info = _describe(manipulator, q)
+    q = np.array(_arguments(args, ("Q1", "Q2", "Q3", "Q4"), _JOINT_UNITS))
+    info = _describe(manipulator, q, args.deg)
+    unit = "deg" if args.deg else "rad"
     if args.json:
-        print(json.dumps({"command": "fk", **info}, indent=2))
+        print(json.dumps({"command": "fk", "angle_unit": unit, **_as_json(info, args.deg)},
+                         indent=2))  # fmt: skip
         return 0
     print("configuration q:")
-    _print_values(info["q"], _JOINT_UNITS)
+    _print_values(info["q"], _JOINT_UNITS, args.deg)
     print("pose x (transducer point in F0, pitch in the arm plane):")
-    _print_values(info["x"], _TASK_UNITS)
+    _print_values(info["x"], _TASK_UNITS, args.deg)
     ax = info["transducer_axis"]
     print(
         "  x_e    = [" + ", ".join(f"{round(v, 6) + 0.0: .6f}" for v in ax) + "] (transducer axis)"
@@ -175,8 +276,10 @@ def _solve(
         sv, sd = args.branch if args.branch is not None else (1, 1)
         branches = [(sv, sd)]
         qs = manipulator.inverse(x, branch=(sv, sd), near=home)[None, :]
+    for q in qs:
+        _within_limits(manipulator, q, home)
     return [
-        Solution(branch=list(b), **_describe(manipulator, q))
+        Solution(branch=list(b), **_describe(manipulator, q, args.deg))
         for b, q in zip(branches, qs, strict=True)
     ]
 
@@ -185,23 +288,51 @@ def _run_ik(args: argparse.Namespace) -> int:
     import numpy as np
 
     manipulator, home = _manipulator(args.config)
-    x = np.array(_arguments(args, ("X", "Y", "Z", "PHI")))
+    x = np.array(_arguments(args, ("X", "Y", "Z", "PHI"), _TASK_UNITS))
     solutions = _solve(manipulator, x, home, args)
     pose = dict(zip(("X", "Y", "Z", "phi"), (float(v) for v in x), strict=True))
+    within = any(sol["within_limits"] for sol in solutions)
+    code = 0 if within else 1
     if args.json:
-        print(json.dumps({"command": "ik", "x": pose, "solutions": solutions}, indent=2))
-        return 0
+        shown = [
+            Solution(branch=sol["branch"], **_as_json(_configuration(sol), args.deg))
+            for sol in solutions
+        ]
+        print(json.dumps({
+            "command": "ik", "angle_unit": "deg" if args.deg else "rad",
+            "x": _in_degrees(pose, _TASK_UNITS) if args.deg else pose,
+            "within_limits": within, "solutions": shown,
+        }, indent=2))  # fmt: skip
+        return code
     print("pose x:")
-    _print_values(pose, _TASK_UNITS)
-    near = ", ".join("-" if j == 2 else f"{v:.6g}" for j, v in enumerate(home))
-    print(f"revolute angles: the 2 pi-equivalents nearest home ({near}) [rad]")
+    _print_values(pose, _TASK_UNITS, args.deg)
+    unit = "deg" if args.deg else "rad"
+    near = ", ".join("-" if j == 2 else f"{_home_angle(v, args.deg):.6g}"
+                     for j, v in enumerate(home))  # fmt: skip
+    print(f"revolute angles: the 2 pi-equivalents nearest home ({near}) [{unit}], "
+          "within the joint limits where one is")  # fmt: skip
     for sol in solutions:
         sv, sd = sol["branch"]
         real = "  (the real manipulator)" if (sv, sd) == (1, 1) else ""
         print(f"branch (sV, sd) = ({sv:+d}, {sd:+d}){real}:")
-        _print_values(sol["q"], _JOINT_UNITS)
+        _print_values(sol["q"], _JOINT_UNITS, args.deg)
         _print_status(sol)
-    return 0
+    if not within:
+        broken = "; ".join(
+            f"({s['branch'][0]:+d}, {s['branch'][1]:+d}) {', '.join(s['limit_violations'])}"
+            for s in solutions
+        )
+        print(f"no solution within the joint limits: {broken}")
+    return code
+
+
+def _home_angle(value: float, degrees: bool) -> float:
+    return math.degrees(value) if degrees else value
+
+
+def _configuration(sol: Solution) -> Configuration:
+    """A solution's configuration report, without its branch."""
+    return Configuration(**{k: v for k, v in sol.items() if k != "branch"})  # type: ignore[typeddict-item]
 
 
 def _sign(text: str) -> int:
@@ -214,6 +345,18 @@ def _sign(text: str) -> int:
     return value
 
 
+_DEG_HELP = "angles in and out in degrees (d3 and X, Y, Z stay in metres)"
+
+
+def _takes_negative_expressions(parser: argparse.ArgumentParser) -> None:
+    """Let ``parser`` take ``-pi/2`` as a positional argument, as it takes ``-1.5``.
+
+    argparse tells a negative number from an option by this pattern (the parser has no option
+    that looks like a negative number, so every such word is a value).
+    """
+    parser._negative_number_matcher = re.compile(r"^-(\d|\.\d|\(|pi\b)")
+
+
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``fk`` and ``ik`` sub-commands to ``sub``."""
     fk = sub.add_parser(
@@ -221,12 +364,15 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="direct geometric model: pose of a joint configuration",
         description=(
             "Print the pose X, Y, Z [m], phi [rad] of the configuration theta1 [rad], "
-            "theta2 [rad], d3 [m], theta4 [rad], with its singularity margins."
+            "theta2 [rad], d3 [m], theta4 [rad], with its singularity margins. An angle may be "
+            "written with pi (pi/2, -3*pi/4); --deg takes and prints angles in degrees."
         ),
     )
     for name, what in zip(("Q1", "Q2", "Q3", "Q4"), _JOINT_HELP, strict=True):
-        fk.add_argument(name, type=float, help=what)
+        fk.add_argument(name, help=what)
     fk.add_argument("--json", action="store_true", help="print one JSON object")
+    fk.add_argument("--deg", action="store_true", help=_DEG_HELP)
+    _takes_negative_expressions(fk)
     fk.add_argument("--config", metavar="CONFIG", help="take the manipulator from a config")
     fk.set_defaults(func=_run_fk)
 
@@ -236,11 +382,15 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         description=(
             "Print the configuration theta1, theta2 [rad], d3 [m], theta4 [rad] of the pose "
             "X, Y, Z [m], phi [rad] on branch (sV, sd) (default 1 1, the real manipulator) or "
-            "on all four; revolute angles nearest the home configuration."
+            "on all four; revolute angles nearest the home configuration, within the joint "
+            "limits where one is. An angle may be written with pi (pi/2, -3*pi/4); --deg takes "
+            "and prints angles in degrees. Exit 1 if no solution lies within the joint limits."
         ),
     )
     for name, what in zip(("X", "Y", "Z", "PHI"), _TASK_HELP, strict=True):
-        ik.add_argument(name, type=float, help=what)
+        ik.add_argument(name, help=what)
+    ik.add_argument("--deg", action="store_true", help=_DEG_HELP)
+    _takes_negative_expressions(ik)
     ik.add_argument("--all", action="store_true", help="all four branches")
     ik.add_argument(
         "--branch", nargs=2, type=_sign, metavar=("SV", "SD"), help="branch signs, each +1 or -1"

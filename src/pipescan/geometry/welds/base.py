@@ -32,7 +32,7 @@ from __future__ import annotations
 import abc
 import enum
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -255,6 +255,13 @@ class Weld(abc.ABC):
 
     weld_type: ClassVar[str]
     sides: ClassVar[tuple[Side, ...]]
+    #: The unit of each init field that is a length (``"m"``) or an angle (``"rad"``); a config
+    #: takes an angle also in degrees (``<field>_deg``) and refuses a length too large to be
+    #: metres. Fields not listed are taken as they are.
+    field_units: ClassVar[Mapping[str, str]] = {}
+    #: The init field that is the outer radius of the clamped pipe [m] (it must fit inside the
+    #: arm), or None if the weld type does not say.
+    clamped_radius_field: ClassVar[str | None] = None
 
     # -- what each weld type writes ----------------------------------------------------------
 

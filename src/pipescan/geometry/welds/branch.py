@@ -11,6 +11,7 @@ Paper eq. 19 (centreline), eq. 27 (run-pipe sections).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
 from typing import ClassVar
@@ -144,6 +145,8 @@ class BranchWeld(Weld):
 
     weld_type: ClassVar[str] = "branch"
     sides: ClassVar[tuple[Side, ...]] = (Side.RUN, Side.BRANCH)
+    field_units: ClassVar[Mapping[str, str]] = {"r1": "m", "r2": "m", "z0k": "m", "gamma": "rad"}
+    clamped_radius_field: ClassVar[str | None] = "r1"
 
     #: Tolerance of the run-side offset-curve fits [m].
     spline_tol: ClassVar[float] = 1e-9

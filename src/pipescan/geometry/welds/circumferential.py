@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -55,6 +56,8 @@ class CircumferentialWeld(Weld):
 
     weld_type: ClassVar[str] = "circumferential"
     sides: ClassVar[tuple[Side, ...]] = (Side.ABOVE, Side.BELOW)
+    field_units: ClassVar[Mapping[str, str]] = {"radius": "m", "z_weld": "m"}
+    clamped_radius_field: ClassVar[str | None] = "radius"
 
     def __post_init__(self) -> None:
         set_number(self, "radius", gt=0.0, unit="m")

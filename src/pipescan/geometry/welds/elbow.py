@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -88,6 +89,14 @@ class ElbowWeld(Weld):
 
     weld_type: ClassVar[str] = "elbow"
     sides: ClassVar[tuple[Side, ...]] = (Side.PIPE, Side.ELBOW)
+    field_units: ClassVar[Mapping[str, str]] = {
+        "radius": "m",
+        "bend_radius": "m",
+        "bend_azimuth": "rad",
+        "bend_angle": "rad",
+        "z_weld": "m",
+    }
+    clamped_radius_field: ClassVar[str | None] = "radius"
 
     def __post_init__(self) -> None:
         r = set_number(self, "radius", gt=0.0, unit="m")

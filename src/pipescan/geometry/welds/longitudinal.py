@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -61,6 +62,13 @@ class LongitudinalWeld(Weld):
 
     weld_type: ClassVar[str] = "longitudinal"
     sides: ClassVar[tuple[Side, ...]] = (Side.CCW, Side.CW)
+    field_units: ClassVar[Mapping[str, str]] = {
+        "radius": "m",
+        "azimuth": "rad",
+        "z_start": "m",
+        "z_end": "m",
+    }
+    clamped_radius_field: ClassVar[str | None] = "radius"
 
     def __post_init__(self) -> None:
         set_number(self, "radius", gt=0.0, unit="m")

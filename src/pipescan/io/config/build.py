@@ -5,11 +5,16 @@ keys, values of the right shape); each key's value goes to its domain object's f
 the file leaves out is not passed at all, so the dataclass's own default applies. The domain
 objects check their rules; their :class:`~pipescan.errors.ParameterError` comes back as the
 :class:`~pipescan.errors.ConfigError` naming the key.
+
+A key in radians may be given as its twin in degrees (``scan.span_deg``), converted here; the
+domain objects and the report's inputs hold radians. Unit slips (a length typed in millimetres,
+an angle in degrees) are refused as the objects are built (:mod:`~pipescan.io.config.slips`).
 """
 
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import enum
 from collections.abc import Iterator, Mapping, Sequence
 
@@ -26,6 +31,7 @@ from pipescan.planning.scan_spec import ScanSpec
 from pipescan.validation import choice_rule
 
 from .keys import KEYS, TABLES, Key, as_config_error, weld_keys
+from .slips import check_angles, check_lengths
 
 __all__ = ["config_from_dict", "tables_as_used"]
 
@@ -47,11 +53,15 @@ def _short(name: object, limit: int = 40) -> str:
     return text if len(text) <= limit else text[: limit - 5] + "[...]"
 
 
-def _read_table(table: str, keys: Sequence[Key], data: object) -> dict[Key, object]:
-    """The given keys of one table, each value checked for its key's shape."""
+def _read_table(
+    table: str, keys: Sequence[Key], data: object, in_degrees: set[Key]
+) -> dict[Key, object]:
+    """The given keys of one table, each value checked for its key's shape; a key given as its
+    twin in degrees is converted to radians and added to ``in_degrees``."""
     if not isinstance(data, Mapping):
         raise ConfigError(table, "must be a table", value=data)
     by_name = {k.name: k for k in keys}
+    twins = {k.twin: k for k in keys if k.twin is not None}
     valid = [k.name for k in keys]
     if table == "weld":
         valid.insert(0, "type")
@@ -60,6 +70,15 @@ def _read_table(table: str, keys: Sequence[Key], data: object) -> dict[Key, obje
         if table == "weld" and name == "type":
             continue
         key = by_name.get(name)
+        if key is None and name in twins:
+            key = twins[name]
+            if key.name in data:
+                rule = f"given twice, also as {table}.{name} (in degrees): give one of them"
+                raise ConfigError(key.dotted, rule)
+            twin = dataclasses.replace(key, name=name)  # its errors name the twin
+            out[key] = key.from_degrees(twin.check(value))
+            in_degrees.add(key)
+            continue
         if key is None:
             where = f"{table}.{_short(name)}"
             raise ConfigError(where, f"unknown key (valid: {', '.join(valid)})")
@@ -68,6 +87,17 @@ def _read_table(table: str, keys: Sequence[Key], data: object) -> dict[Key, obje
         if key.required and key not in out:
             raise ConfigError(key.dotted, "missing (required)")
     return out
+
+
+def _check_twins(weld: Weld, in_degrees: set[Key]) -> None:
+    """Refuse the twin of a weld parameter key where the weld parameter is a length."""
+    for key in in_degrees:
+        if key.weld_parameter and not weld.closed:
+            rule = (
+                f"on a {weld.weld_type} weld {key.dotted} is a length [m] (the weld parameter "
+                f"is a height along the weld), not an angle: give {key.dotted} in metres"
+            )
+            raise ConfigError(f"{key.table}.{key.twin}", rule)
 
 
 def _weld_class(data: object) -> type:
@@ -122,9 +152,11 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
             raise ConfigError(_short(name), f"unknown key (valid: {', '.join(TABLES)})")
     weld_class = _weld_class(data.get("weld"))
     values: dict[Key, object] = {}
+    in_degrees: set[Key] = set()
     for table in TABLES:
         keys = weld_keys(weld_class) if table == "weld" else KEYS[table]
-        values.update(_read_table(table, keys, data.get(table, {})))
+        values.update(_read_table(table, keys, data.get(table, {}), in_degrees))
+    check_angles(values, in_degrees, weld_closed=None)
     args = _arguments(values)
     scan_args = args.get(ScanSpec, {})
     word = scan_args.pop("side", None)
@@ -134,6 +166,8 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
         limits = JointLimits(**args.get(JointLimits, {}))  # type: ignore[arg-type]
         manipulator = Manipulator(design, limits)
         weld: Weld = weld_class(**args.get(weld_class, {}))
+        _check_twins(weld, in_degrees)
+        check_angles(values, in_degrees, weld_closed=weld.closed)
         part = PartSpec(**args.get(PartSpec, {}))  # type: ignore[arg-type]
         probe = ProbeSpec(**args.get(ProbeSpec, {}))  # type: ignore[arg-type]
         scan = _scan_spec(weld, word, words, scan_args)
@@ -143,7 +177,7 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
         tables = tables_as_used(weld, side, {Design: design, JointLimits: limits, PartSpec: part,
                                              ProbeSpec: probe, ScanSpec: scan, MotionSpec: motion,
                                              ChecksSpec: checks})  # fmt: skip
-        return PlanConfig(
+        config = PlanConfig(
             manipulator=manipulator,
             weld=weld,
             side=side,
@@ -155,6 +189,8 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
             tables=tables,
             source=source,
         )
+    check_lengths(config, {k.dotted: v for k, v in values.items()})
+    return config
 
 
 def _scan_spec(weld: Weld, word: object, words: object, args: Arguments) -> ScanSpec:

@@ -15,6 +15,10 @@ the rule, for example ``scan.sweep_length = 100: must be > 0 m``.
 The weld's keys are not listed: they are the init fields of the weld class that
 :data:`pipescan.geometry.welds.WELD_TYPES` registers under the ``weld.type`` word
 (:func:`weld_keys`), so a registered weld type needs no edit here.
+
+Every key in radians has a twin in degrees, its name with ``_deg`` appended
+(:attr:`Key.twin`): ``scan.span_deg = 360`` is ``scan.span = 2 pi``. A joint list's twin takes
+degrees for the revolute joints and metres for ``d3``, as the CLI prints them.
 """
 
 from __future__ import annotations
@@ -41,6 +45,7 @@ from pipescan.validation import choice_rule
 __all__ = [
     "Shape",
     "Key",
+    "REVOLUTE",
     "TABLES",
     "KEYS",
     "weld_keys",
@@ -54,6 +59,10 @@ __all__ = [
 TABLES: tuple[str, ...] = (
     "design", "limits", "weld", "part", "probe", "scan", "motion", "checks",
 )  # fmt: skip
+
+
+#: Which joints of a joint list are angles: ``theta1, theta2, d3, theta4``.
+REVOLUTE: tuple[bool, bool, bool, bool] = (True, True, False, True)
 
 
 class Shape(enum.Enum):
@@ -94,6 +103,12 @@ class Key:
         The choices of a ``CHOICE`` key.
     optional : bool
         The key may be left out with ``None`` as its default (no value in the file).
+    angles : tuple of bool
+        Which of its values are angles [rad], one flag per value (empty: none). A key with an
+        angle has a twin in degrees, :attr:`twin`.
+    weld_parameter : bool
+        The key is a weld parameter: an angle on a closed weld (an azimuth), a length [m] on an
+        open one (a height on the seam), where its twin is refused.
     """
 
     table: str
@@ -104,6 +119,8 @@ class Key:
     length: int = 0
     choices: type[enum.Enum] | None = None
     optional: bool = False
+    angles: tuple[bool, ...] = ()
+    weld_parameter: bool = False
 
     def __post_init__(self) -> None:
         if (self.shape is Shape.CHOICE) != (self.choices is not None):
@@ -113,6 +130,25 @@ class Key:
             raise TypeError(
                 f"{self.dotted}: a NUMBERS or NUMBER_LIST key and only such a key has a length"
             )
+        if self.angles and len(self.angles) != max(self.length, 1):
+            raise TypeError(f"{self.dotted}: one angle flag per value")
+
+    @property
+    def twin(self) -> str | None:
+        """The name of the key's twin in degrees (``span_deg``), None if it has no angle."""
+        return f"{self.name}_deg" if any(self.angles) else None
+
+    def from_degrees(self, value: object) -> object:
+        """A checked value of the twin, in the key's units: each angle in radians (a joint
+        list's ``d3`` stays in metres)."""
+        if isinstance(value, list):
+            return [
+                math.radians(v) if a else v  # type: ignore[arg-type]
+                for v, a in zip(value, self.angles, strict=True)
+            ]
+        if value is None or isinstance(value, str):
+            return value
+        return math.radians(value)  # type: ignore[arg-type]
 
     @property
     def dotted(self) -> str:
@@ -221,19 +257,32 @@ def _choice(key: str, value: object, choices: type[enum.Enum]) -> enum.Enum:
     raise ConfigError(key, choice_rule(m.value for m in choices), value=value)
 
 
-def _keys(table: str, owner: type, shape: Shape = Shape.NUMBER, length: int = 0) -> list[Key]:
-    """A key per init field of ``owner``, named as the field, all of one shape."""
+def _keys(
+    table: str,
+    owner: type,
+    shape: Shape = Shape.NUMBER,
+    length: int = 0,
+    angles: Mapping[str, tuple[bool, ...]] | None = None,
+) -> list[Key]:
+    """A key per init field of ``owner``, named as the field, all of one shape; ``angles``
+    flags the angles of the fields that have some."""
+    angles = angles or {}
     return [
-        Key(table, f.name, owner, f.name, shape, length)
+        Key(table, f.name, owner, f.name, shape, length, angles=angles.get(f.name, ()))
         for f in dataclasses.fields(owner)
         if f.init
     ]
 
 
+_JOINT_LISTS = ("position_min", "position_max", "velocity", "acceleration", "jerk")
+
+
 #: The keys of every table but ``weld`` (whose keys depend on ``weld.type``), in file order.
 KEYS: Mapping[str, tuple[Key, ...]] = {
-    "design": tuple(_keys("design", Design)),
-    "limits": tuple(_keys("limits", JointLimits, Shape.NUMBERS, 4)),
+    "design": tuple(_keys("design", Design, angles={"phik": (True,)})),
+    "limits": tuple(
+        _keys("limits", JointLimits, Shape.NUMBERS, 4, {n: REVOLUTE for n in _JOINT_LISTS})
+    ),
     "part": tuple(_keys("part", PartSpec)),
     "probe": (
         Key("probe", "footprint", ProbeSpec, "footprint"),
@@ -252,8 +301,10 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
         Key("scan", "spacing", ScanSpec, "spacing", Shape.NUMBER_OR_AUTO),
         Key("scan", "overlap", ScanSpec, "overlap"),
         Key("scan", "resolution", ScanSpec, "resolution"),
-        Key("scan", "start_angle", ScanSpec, "start_angle", optional=True),
-        Key("scan", "span", ScanSpec, "span", optional=True),
+        Key("scan", "start_angle", ScanSpec, "start_angle", optional=True, angles=(True,),
+            weld_parameter=True),
+        Key("scan", "span", ScanSpec, "span", optional=True, angles=(True,),
+            weld_parameter=True),
         Key("scan", "spacing_mode", ScanSpec, "spacing_mode", Shape.CHOICE, choices=SpacingMode),
         Key("scan", "standoff", MotionSpec, "standoff"),
         Key("scan", "arc_length_method", ScanSpec, "method", Shape.CHOICE,
@@ -266,7 +317,7 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
         Key("motion", "acceleration", MotionSpec, "acceleration"),
         Key("motion", "jerk", MotionSpec, "jerk"),
         Key("motion", "sample_time", MotionSpec, "sample_time"),
-        Key("motion", "home", MotionSpec, "home", Shape.NUMBERS, 4),
+        Key("motion", "home", MotionSpec, "home", Shape.NUMBERS, 4, angles=REVOLUTE),
         Key("motion", "remount_time", MotionSpec, "remount_time"),
     ),
     "checks": tuple(_keys("checks", ChecksSpec)),
@@ -284,16 +335,21 @@ def weld_keys(weld_class: type) -> tuple[Key, ...]:
 
     A field's shape follows its default: a list or tuple of numbers takes as many numbers, an
     enum member a word from the enum, a string a word; every other field (a number, or no
-    default) takes a number.
+    default) takes a number. A field the class's ``field_units`` gives in ``"rad"`` has a twin
+    in degrees.
     """
     out = []
+    units: Mapping[str, str] = getattr(weld_class, "field_units", {})
     for f in dataclasses.fields(weld_class):
         if not f.init:
             continue
-        key = Key("weld", f.name, weld_class, f.name)
+        angle = units.get(f.name) == "rad"
+        key = Key("weld", f.name, weld_class, f.name, angles=(True,) if angle else ())
         default = key.default
         if isinstance(default, tuple | list):
-            key = dataclasses.replace(key, shape=Shape.NUMBERS, length=len(default))
+            key = dataclasses.replace(
+                key, shape=Shape.NUMBERS, length=len(default), angles=(angle,) * len(default)
+            )
         elif isinstance(default, enum.Enum):
             key = dataclasses.replace(key, shape=Shape.CHOICE, choices=type(default))
         elif isinstance(default, str):
