@@ -31,7 +31,7 @@ from pipescan.planning.scan_spec import ScanSpec
 from pipescan.validation import choice_rule
 
 from .keys import KEYS, TABLES, Key, as_config_error, weld_keys
-from .slips import check_angles, check_lengths
+from .slips import check_angles, check_sizes, check_spacing
 
 __all__ = ["config_from_dict", "tables_as_used"]
 
@@ -157,6 +157,7 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
         keys = weld_keys(weld_class) if table == "weld" else KEYS[table]
         values.update(_read_table(table, keys, data.get(table, {}), in_degrees))
     check_angles(values, in_degrees, weld_closed=None)
+    given = {k.dotted: v for k, v in values.items()}
     args = _arguments(values)
     scan_args = args.get(ScanSpec, {})
     word = scan_args.pop("side", None)
@@ -165,9 +166,11 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
         design = Design(**args.get(Design, {}))  # type: ignore[arg-type]
         limits = JointLimits(**args.get(JointLimits, {}))  # type: ignore[arg-type]
         manipulator = Manipulator(design, limits)
+        check_sizes(manipulator, weld_class, given)
         weld: Weld = weld_class(**args.get(weld_class, {}))
         _check_twins(weld, in_degrees)
         check_angles(values, in_degrees, weld_closed=weld.closed)
+        check_spacing(weld, given)
         part = PartSpec(**args.get(PartSpec, {}))  # type: ignore[arg-type]
         probe = ProbeSpec(**args.get(ProbeSpec, {}))  # type: ignore[arg-type]
         scan = _scan_spec(weld, word, words, scan_args)
@@ -177,7 +180,7 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
         tables = tables_as_used(weld, side, {Design: design, JointLimits: limits, PartSpec: part,
                                              ProbeSpec: probe, ScanSpec: scan, MotionSpec: motion,
                                              ChecksSpec: checks})  # fmt: skip
-        config = PlanConfig(
+        return PlanConfig(
             manipulator=manipulator,
             weld=weld,
             side=side,
@@ -189,8 +192,6 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
             tables=tables,
             source=source,
         )
-    check_lengths(config, {k.dotted: v for k, v in values.items()})
-    return config
 
 
 def _scan_spec(weld: Weld, word: object, words: object, args: Arguments) -> ScanSpec:

@@ -35,12 +35,13 @@ import math
 from collections.abc import Collection, Mapping
 
 from pipescan.errors import ConfigError
-from pipescan.planning.plan_config import PlanConfig
+from pipescan.geometry.welds import Weld
+from pipescan.kinematics import Manipulator
 from pipescan.planning.scan_spec import Pattern
 
 from .keys import Key
 
-__all__ = ["arm_reach", "check_angles", "check_lengths"]
+__all__ = ["arm_reach", "check_angles", "check_sizes", "check_spacing"]
 
 #: Joint lists whose entries are positions (a joint may turn up to two turns between its
 #: limits); the rate limits are not judged.
@@ -115,21 +116,36 @@ def _check_turns(key: Key, value: object, turns: int) -> None:
         raise ConfigError(key.dotted, rule, value=v, index=index)
 
 
-def arm_reach(config: PlanConfig) -> float:
+def arm_reach(manipulator: Manipulator) -> float:
     """The largest distance of the transducer point from the pipe axis, ``S`` [m]."""
-    d = config.manipulator.design
-    lim = config.manipulator.limits
+    d = manipulator.design
+    lim = manipulator.limits
     slide = max(abs(lim.position_min[2]), abs(lim.position_max[2]))
     return float(d.a1 + slide + math.hypot(d.xk + d.a4, d.yk) + abs(d.zk))
 
 
-def check_lengths(config: PlanConfig, given: Mapping[str, object]) -> None:
+def _number(given: Mapping[str, object], key: str) -> float | None:
+    """The file's value of ``key`` as a float, if it gives a number."""
+    value = given.get(key)
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return None
+    return float(value)
+
+
+def check_sizes(
+    manipulator: Manipulator, weld_class: type[Weld], given: Mapping[str, object]
+) -> None:
     """Refuse a length of the weld, the part, the probe or the scan too large to be metres.
+
+    Runs on the file's values before the weld, the part, the probe and the scan are built (so
+    that a slip is named as such, not as the rule between two values it breaks).
 
     Parameters
     ----------
-    config : PlanConfig
-        The built config.
+    manipulator : Manipulator
+        The arm (its design and slide).
+    weld_class : type of Weld
+        The weld type (its ``field_units`` and ``clamped_radius_field``).
     given : mapping of str to value
         The file's value of each dotted key it gives (a default is never judged).
 
@@ -138,74 +154,81 @@ def check_lengths(config: PlanConfig, given: Mapping[str, object]) -> None:
     ConfigError
         ``key = value: <why it cannot be metres>; did you mean <value / 1000> m (<value> mm)?``
     """
-    reach = arm_reach(config)
-    a1 = config.manipulator.design.a1
-    weld = config.weld
-    field = weld.clamped_radius_field
-    if field is not None:
-        r = float(getattr(weld, field))
-        if r >= a1:
-            rule = (
-                f"the clamped pipe must fit inside the arm: radius < design.a1 = {_g(a1)} m "
-                "(the pipe axis to the joint-2 axis)"
-            )
-            rule += f"; {_in_mm(r, a1)}"
-            raise ConfigError(f"weld.{field}", rule, value=given.get(f"weld.{field}", r))
-    for name, unit in weld.field_units.items():
-        v = float(getattr(weld, name))
-        if unit == "m" and abs(v) > _FAR * reach:
+    reach = arm_reach(manipulator)
+    a1 = manipulator.design.a1
+    field = weld_class.clamped_radius_field
+    r = None if field is None else _number(given, f"weld.{field}")
+    if r is not None and r >= a1:
+        rule = (
+            f"the clamped pipe must fit inside the arm: radius < design.a1 = {_g(a1)} m "
+            "(the pipe axis to the joint-2 axis); "
+        )
+        if r > _FAR * a1:
+            rule += _in_mm(r, a1)
+        else:
+            rule += "a pipe this size needs a larger arm (design.a1)"
+        raise ConfigError(f"weld.{field}", rule, value=given[f"weld.{field}"])
+    for name, unit in weld_class.field_units.items():
+        v = _number(given, f"weld.{name}")
+        if unit == "m" and v is not None and abs(v) > _FAR * reach:
             rule = (
                 f"{_g(v)} m is more than {_FAR:g} times the arm's reach ({_g(reach)} m from the "
                 f"pipe axis), too far to be metres; {_in_mm(v, _FAR * reach)}"
             )
-            raise ConfigError(f"weld.{name}", rule, value=given.get(f"weld.{name}", v))
-    _check_sizes(reach, given)
-    _check_scan(config, 2.0 * reach, given)
-
-
-def _too_large(key: str, given: Mapping[str, object], bound: float, what: str) -> None:
-    """Refuse the file's value of ``key`` (if it gives a number) above ``bound`` [m]."""
-    value = given.get(key)
-    if not isinstance(value, int | float) or isinstance(value, bool):
-        return
-    if value > bound:
-        v = float(value)
-        rule = f"{_g(v)} m is {what} ({_g(bound)} m), too large to be metres; {_in_mm(v, bound)}"
-        raise ConfigError(key, rule, value=value)
-
-
-def _check_sizes(reach: float, given: Mapping[str, object]) -> None:
-    """The part's and the probe's sizes: each smaller than the arm's reach."""
+            raise ConfigError(f"weld.{name}", rule, value=given[f"weld.{name}"])
     what = "larger than the arm's whole reach"
     for name in _PART_LENGTHS:
         _too_large(f"part.{name}", given, reach, what)
     for name in _PROBE_LENGTHS:
         _too_large(f"probe.{name}", given, reach, what)
+    _check_scan(given, 2.0 * reach)
 
 
-def _check_scan(config: PlanConfig, across: float, given: Mapping[str, object]) -> None:
-    """The scan's lengths: within the ball the arm reaches, the spacing within the weld."""
-    scan = config.scan
+def _too_large(key: str, given: Mapping[str, object], bound: float, what: str) -> None:
+    """Refuse the file's value of ``key`` (if it gives a number) above ``bound`` [m]."""
+    v = _number(given, key)
+    if v is not None and v > bound:
+        rule = f"{_g(v)} m is {what} ({_g(bound)} m), too large to be metres; {_in_mm(v, bound)}"
+        raise ConfigError(key, rule, value=given[key])
+
+
+def _meander(given: Mapping[str, object]) -> bool:
+    return given.get("scan.pattern", Pattern.MEANDER) is Pattern.MEANDER
+
+
+def _check_scan(given: Mapping[str, object], across: float) -> None:
+    """The scan's lengths: within the ball the arm reaches."""
     what = "longer than the arm reaches across"
-    offset = scan.offset if isinstance(scan.offset, float | int) else None
     _too_large("scan.offset", given, across, what)
     _too_large("scan.standoff", given, across, what)
-    if scan.pattern is not Pattern.MEANDER:
+    offset = _number(given, "scan.offset")
+    length = _number(given, "scan.sweep_length")
+    if not _meander(given) or length is None:
         return
-    length = given.get("scan.sweep_length")
-    if isinstance(length, float | int):
-        far = (offset or 0.0) + float(length)
-        if far > across:
-            start = f"with the offset {_g(offset)} m, " if offset else ""
-            rule = (
-                f"{start}a sweep reaching {_g(far)} m from the weld is {what} ({_g(across)} m), "
-                f"too long to be metres; {_in_mm(float(length), across - (offset or 0.0))}"
-            )
-            raise ConfigError("scan.sweep_length", rule, value=length)
-    spacing = given.get("scan.spacing")
-    if isinstance(spacing, float | int):
-        weld_length = float(config.weld.centreline.length)
-        if spacing > weld_length:
-            rule = f"{_g(spacing)} m is longer than the weld ({_g(weld_length)} m); "
-            hint = _in_mm(float(spacing), weld_length)
-            raise ConfigError("scan.spacing", rule + hint, value=spacing)
+    far = (offset or 0.0) + length
+    if far > across:
+        start = f"with the offset {_g(offset)} m, " if offset else ""
+        rule = (
+            f"{start}a sweep reaching {_g(far)} m from the weld is {what} ({_g(across)} m), "
+            f"too long to be metres; {_in_mm(length, across - (offset or 0.0))}"
+        )
+        raise ConfigError("scan.sweep_length", rule, value=given["scan.sweep_length"])
+
+
+def check_spacing(weld: Weld, given: Mapping[str, object]) -> None:
+    """Refuse a sweep spacing (of a meander) longer than the whole weld.
+
+    Raises
+    ------
+    ConfigError
+        ``scan.spacing = 30: 30 m is longer than the weld (1.88496 m); did you mean 0.03 m
+        (30 mm)?``
+    """
+    spacing = _number(given, "scan.spacing")
+    if not _meander(given) or spacing is None:
+        return
+    weld_length = float(weld.centreline.length)
+    if spacing > weld_length:
+        rule = f"{_g(spacing)} m is longer than the weld ({_g(weld_length)} m); "
+        hint = _in_mm(spacing, weld_length)
+        raise ConfigError("scan.spacing", rule + hint, value=given["scan.spacing"])
