@@ -63,12 +63,14 @@ def _in_radians(value):
     return value * DEG
 
 
-@pytest.mark.parametrize(("weld", "table", "key"), TWINS, ids=[f"{t}.{k.twin}" for _, t, k in TWINS])
+@pytest.mark.parametrize(("weld", "table", "key"), TWINS,
+                         ids=[f"{t}.{k.twin}" for _, t, k in TWINS])  # fmt: skip
 def test_a_twin_in_degrees_builds_what_its_key_in_radians_builds(weld, table, key):
     value = SAMPLE_DEG[key.name]
     base = {"weld": {"type": weld}}
-    by_twin = config_from_dict({**base, table: {**base.get(table, {}), key.twin: value}})
-    by_key = config_from_dict({**base, table: {**base.get(table, {}), key.name: _in_radians(value)}})
+    rest = base.get(table, {})
+    by_twin = config_from_dict({**base, table: {**rest, key.twin: value}})
+    by_key = config_from_dict({**base, table: {**rest, key.name: _in_radians(value)}})
     assert by_twin.tables == by_key.tables  # the report's inputs: radians
     got = by_twin.tables[table][key.name]
     want = _in_radians(value)
@@ -107,7 +109,8 @@ DICT_CATALOGUE = [
      r"^scan\.span = 360: must be <= one turn \(6\.28319 rad\); angles are radians: did you "
      r"mean span_deg = 360\?$"),
     ("start angle = 90", {"scan": {"start_angle": 90}},
-     r"^scan\.start_angle = 90: must be within one turn of 0.*did you mean start_angle_deg = 90\?$"),
+     r"^scan\.start_angle = 90: must be within one turn of 0.*did you mean "
+     r"start_angle_deg = 90\?$"),
     ("more than a turn, not degrees either", {"scan": {"span": 1000}},
      r"^scan\.span = 1000: must be <= one turn \(6\.28319 rad\)$"),
     ("bend angle = 90", {"weld": {"type": "elbow", "bend_angle": 90}},
