@@ -108,7 +108,9 @@ def test_plan_writes_pictures_and_animation_on_request(tmp_path, capsys, monkeyp
     assert {"trajectory.csv", "report.json"} <= names
     pngs = [n for n in names if n.endswith(".png")]
     assert pngs and all((out / n).stat().st_size > 0 for n in pngs)
-    assert len(calls) == 1 and calls[0][1] == gif and calls[0][0].report.ok
+    # written beside its target under a temporary name, put in place right after the plan
+    assert len(calls) == 1 and calls[0][1].parent == gif.parent and calls[0][0].report.ok
+    assert gif.is_file() and not calls[0][1].exists()
     assert str(gif) in text
 
 

@@ -136,7 +136,7 @@ def test_write_urdf_is_atomic_and_cli(tmp_path, capsys):
     assert main(["urdf", "-o", "-"]) == 0
     assert capsys.readouterr().out.startswith("<?xml")
     assert main(["urdf", "-o", str(tmp_path / "missing" / "r.urdf")]) == 2
-    assert "-o: directory" in capsys.readouterr().err
+    assert "directory" in (err := capsys.readouterr().err) and "does not exist" in err
 
 
 def test_cli_bad_config(tmp_path, capsys):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -89,19 +90,47 @@ def format_table(comparison: PaperComparison) -> str:
     return "\n".join(lines)
 
 
+def _shown(path: Path) -> str:
+    text = str(path)
+    return repr(text if len(text) <= 80 else text[:37] + "[...]" + text[-38:])
+
+
+def _check_plot(plot: Path) -> None:
+    """Refuse a ``--plot`` target that cannot be written, before the comparison runs."""
+    from pipescan.io.atomic import check_replaceable_file
+
+    if plot.suffix.lower() != ".png":
+        raise InputError(f"--plot must name a .png file, got {_shown(plot)}")
+    try:
+        exists = plot.parent.is_dir()
+    except OSError as exc:
+        raise InputError(f"--plot {_shown(plot)}: {exc.strerror or exc}") from None
+    if not exists:
+        raise InputError(f"--plot: directory {_shown(plot.parent)} does not exist")
+    if len(os.fsencode(plot.name)) > 200:
+        raise InputError(f"--plot {_shown(plot)}: the name is too long (at most 200 bytes)")
+    if not os.access(plot.parent, os.W_OK | os.X_OK):
+        raise InputError(f"--plot: directory {_shown(plot.parent)} is not writable")
+    try:
+        check_replaceable_file(plot)
+    except InputError as exc:
+        raise InputError(f"--plot {exc}") from None
+
+
 def _run(args: argparse.Namespace) -> int:
     from pipescan.planning.paper import compare_spacing_methods
 
     if args.plot is not None:
-        if args.plot.suffix.lower() != ".png":
-            raise InputError(f"--plot must name a .png file, got {str(args.plot)!r}")
-        if not args.plot.parent.exists():
-            raise InputError(f"--plot: directory {str(args.plot.parent)!r} does not exist")
+        _check_plot(args.plot)
     comparison = compare_spacing_methods()
     if args.plot is not None:
         from pipescan.plotting.paper import write_paper_figure
 
-        write_paper_figure(comparison, args.plot)
+        try:
+            write_paper_figure(comparison, args.plot)
+        except OSError as exc:
+            raise InputError(f"--plot {_shown(args.plot)}: cannot write it: "
+                             f"{exc.strerror or exc}") from None  # fmt: skip
     if args.json:
         print(json.dumps(comparison.to_dict(), indent=2, allow_nan=False))
     else:

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    from pipescan.io.atomic import PendingFile
     from pipescan.planning.plan_config import PlanConfig
     from pipescan.planning.planner import SampleBudget, StreamedPlan
 
@@ -102,6 +103,44 @@ def _progress_bar() -> tuple[Callable[[int, int], None], Callable[[], None]]:
     return update, close
 
 
+def _shown(path: Path | str) -> str:
+    """A path for an error line: at most about 80 characters."""
+    text = str(path)
+    return text if len(text) <= 80 else text[:37] + "[...]" + text[-38:]
+
+
+#: Room a name needs beside it in its directory for the staging and temporary names.
+_NAME_ROOM = 40
+
+
+def _check_path_length(option: str, path: Path, existing: Path) -> None:
+    """Refuse a path the system could not name, with its staging names beside it."""
+    from pipescan.errors import InputError
+
+    try:
+        name_max = os.pathconf(existing, "PC_NAME_MAX")
+        path_max = os.pathconf(existing, "PC_PATH_MAX")
+    except (OSError, ValueError):
+        name_max, path_max = 255, 4096
+    longest = max((len(os.fsencode(part)) for part in path.parts), default=0)
+    if longest > name_max - _NAME_ROOM:
+        raise InputError(f"{option} {_shown(path)}: a name of {longest} bytes is too long "
+                         f"(at most {name_max - _NAME_ROOM} here)")  # fmt: skip
+    if len(os.fsencode(os.path.abspath(path))) > path_max - 2 * _NAME_ROOM:
+        raise InputError(f"{option} {_shown(path)}: the path is too long "
+                         f"(at most {path_max - 2 * _NAME_ROOM} bytes here)")  # fmt: skip
+
+
+def _nearest_existing(option: str, path: Path) -> Path:
+    """The path itself or its nearest parent that exists."""
+    from pipescan.errors import InputError
+
+    try:
+        return next(d for d in (path, *path.parents) if d.exists())
+    except OSError as exc:  # a name the system refuses
+        raise InputError(f"{option} {_shown(path)}: {exc.strerror or exc}") from None
+
+
 def _check_output_dir(out: Path) -> None:
     """Refuse an output directory that cannot be made or written, before any planning.
 
@@ -109,14 +148,17 @@ def _check_output_dir(out: Path) -> None:
     """
     from pipescan.errors import InputError
 
-    existing = next(d for d in (out, *out.parents) if d.exists())
+    existing = _nearest_existing("-o", out)
+    _check_path_length("-o", out, existing)
     if not existing.is_dir():
-        reason = f"{str(existing)!r} is not a directory"
+        reason = f"{_shown(existing)!r} is not a directory"
     elif not os.access(existing, os.W_OK | os.X_OK):
-        reason = f"{str(existing)!r} is not writable"
+        reason = f"{_shown(existing)!r} is not writable"
+    elif existing == out and not os.access(out.parent, os.W_OK | os.X_OK):
+        reason = f"its parent {_shown(out.parent)!r} is not writable (the plan is staged there)"
     else:
         return
-    raise InputError(f"-o {out}: cannot write the plan there: {reason}")
+    raise InputError(f"-o {_shown(out)}: cannot write the plan there: {reason}")
 
 
 def _check_animation_path(path: Path, out: Path) -> None:
@@ -125,14 +167,24 @@ def _check_animation_path(path: Path, out: Path) -> None:
     Its directory must exist, or be the output directory ``out`` (created with the plan).
     """
     from pipescan.errors import InputError
+    from pipescan.io.atomic import check_replaceable_file
 
     if path.suffix.lower() != ".gif":
-        raise InputError(f"--animate must name a .gif file, got {str(path)!r}")
+        raise InputError(f"--animate must name a .gif file, got {_shown(path)!r}")
+    _check_path_length("--animate", path, _nearest_existing("--animate", path))
     in_out = path.parent.resolve() == out.resolve()
-    if not (path.parent.is_dir() or in_out):
-        raise InputError(f"--animate {str(path)!r}: directory {str(path.parent)!r} does not exist")
-    if path.is_dir():
-        raise InputError(f"--animate {str(path)!r}: is a directory")
+    if in_out:
+        return
+    if not path.parent.is_dir():
+        raise InputError(f"--animate {_shown(path)!r}: directory {_shown(path.parent)!r} "
+                         "does not exist")  # fmt: skip
+    if not os.access(path.parent, os.W_OK | os.X_OK):
+        raise InputError(f"--animate {_shown(path)!r}: directory {_shown(path.parent)!r} "
+                         "is not writable")  # fmt: skip
+    try:
+        check_replaceable_file(path)
+    except InputError as exc:
+        raise InputError(f"--animate {exc}") from None
 
 
 #: Files a plan directory may hold (besides pictures, ``*.png``, and an animation, ``*.gif``).
@@ -175,30 +227,54 @@ def _check_replaceable(out: Path) -> None:
                          + hint)  # fmt: skip
 
 
-def _plan(args: argparse.Namespace) -> int:
-    from pipescan.errors import InputError, ParameterError, SingularityError, UnreachableError
-    from pipescan.io import export
-    from pipescan.io.config import as_config_error, load_config
+def _run_id() -> str:
+    """A new run's id: UTC time, process id and a random part (``20261215T151700Z-4242-1f2e``)."""
+    import secrets
+    import time
 
-    config = load_config(args.config)
+    stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
+    return f"{stamp}-{os.getpid()}-{secrets.token_hex(3)}"
+
+
+def _plan(args: argparse.Namespace) -> int:
+    from pipescan.errors import (
+        InputError,
+        LimitError,
+        ParameterError,
+        SingularityError,
+        UnreachableError,
+    )
+    from pipescan.io import export
+    from pipescan.io.atomic import PendingFile
+    from pipescan.io.config import as_config_error, load_config
+    from pipescan.io.dirlock import DirectoryBusyError
+
+    if not args.out:
+        raise InputError("-o '': must name a directory")
     out = Path(args.out)
     _check_output_dir(out)
-    _check_replaceable(out)
     gif = Path(args.animate) if args.animate else None
     if gif is not None:
         _check_animation_path(gif, out)
+    config = load_config(args.config)
+    _check_replaceable(out)
     update, close = _progress_bar()
-    where = [f"-o {out}"]
+    where = [f"-o {_shown(out)}"]
     written: list[Path] = []
+    outside = gif is not None and gif.parent.resolve() != out.resolve()
     try:
-        with export.staged_directory(out) as stage:
-            streamed = _write_plan(args, config, stage, out, gif, update, written, where)
-    except (ParameterError, UnreachableError, SingularityError) as exc:
+        with contextlib.ExitStack() as stack:
+            pending = stack.enter_context(PendingFile(gif)) if outside and gif else None
+            with export.staged_directory(out) as stage:
+                streamed = _write_plan(args, config, stage, out, gif, pending, update, written,
+                                       where)  # fmt: skip
+            if pending is not None:  # right after the plan it belongs to
+                pending.commit()
+    except DirectoryBusyError as exc:
+        raise InputError(f"-o {_shown(out)}: {exc}") from None
+    except (ParameterError, UnreachableError, SingularityError, LimitError) as exc:
         raise as_config_error(exc) from None
     except OSError as exc:
-        if gif is not None and gif in written and gif.parent.resolve() != out.resolve():
-            with contextlib.suppress(OSError):
-                gif.unlink()  # the plan did not land: no animation of it either
         reason = exc.strerror or exc
         raise InputError(f"{where[-1]}: cannot write the plan there: {reason}") from None
     finally:
@@ -235,6 +311,7 @@ def _write_plan(
     stage: Path,
     out: Path,
     gif: Path | None,
+    pending: PendingFile | None,
     progress: Callable[[int, int], None],
     written: list[Path],
     where: list[str],
@@ -242,7 +319,8 @@ def _write_plan(
     """Plan into the staging directory: CSV (and HDF5) while planning, then report and pictures.
 
     ``written`` gets the final paths of the files (in ``out``), ``where`` the option whose
-    target is being written (for the error line).
+    target is being written (for the error line). An animation outside ``out`` is written to
+    ``pending``, put in place by the caller once the plan is.
     """
     from pipescan.io import export
     from pipescan.planning import planner
@@ -275,7 +353,11 @@ def _write_plan(
     written.append(out / "trajectory.csv")
     if args.binary:
         written.append(out / "trajectory.h5")
-    export.write_report_json(streamed.report, stage / "report.json")
+    run_id = _run_id()
+    if args.binary:
+        _stamp_h5(stage / "trajectory.h5", run_id)
+    export.write_report_json({**streamed.report.to_dict(), "run_id": run_id},
+                             stage / "report.json")  # fmt: skip
     written.append(out / "report.json")
     if keep is None:
         return streamed
@@ -287,11 +369,18 @@ def _write_plan(
     if gif is not None:
         from pipescan.plotting.animation import write_animation
 
-        where.append(f"--animate {gif}")
-        inside = gif.parent.resolve() == out.resolve()
-        write_animation(plan, stage / gif.name if inside else gif)
+        where.append(f"--animate {_shown(gif)}")
+        write_animation(plan, stage / gif.name if pending is None else pending.path)
         written.append(gif)
     return streamed
+
+
+def _stamp_h5(path: Path, run_id: str) -> None:
+    """Name the run in ``trajectory.h5`` (its ``run_id`` attribute, as in report.json)."""
+    import h5py
+
+    with h5py.File(path, "r+") as f:
+        f.attrs["run_id"] = run_id
 
 
 def _sides_text(streamed: StreamedPlan) -> str:

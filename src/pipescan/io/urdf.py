@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pipescan.errors import InputError
+from pipescan.errors import InputError, short_repr
 from pipescan.io.export import atomic_write_text
 from pipescan.kinematics.design import JOINT_NAMES, Design, JointLimits
 from pipescan.kinematics.manipulator import Manipulator
@@ -108,12 +108,30 @@ def _effort(effort: float | Sequence[float]) -> tuple[float, ...]:
     return tuple(values)
 
 
+#: Longest robot name written.
+MAX_NAME = 200
+
+
+def _xml_char(ch: str) -> bool:
+    """Whether ``ch`` may stand in an XML attribute as itself (no control character)."""
+    code = ord(ch)
+    if code < 0x20 or 0x7F <= code < 0xA0 or 0xD800 <= code < 0xE000:
+        return False
+    return code not in (0xFFFE, 0xFFFF)
+
+
 def _values(
     design: Design, limits: JointLimits, name: str, effort: float | Sequence[float]
 ) -> _Values:
     """Check what the URDF is written from: every number finite, the name not empty."""
     if not name or not name.strip():
         raise InputError(f"name = {name!r}: must be a non-empty robot name")
+    if len(name) > MAX_NAME:
+        raise InputError(f"name = {short_repr(name)}: must be at most {MAX_NAME} characters")
+    bad = next((ch for ch in name if not _xml_char(ch)), None)
+    if bad is not None:
+        raise InputError(f"name = {short_repr(name)}: must hold no control character "
+                         f"(found {bad!r})")  # fmt: skip
     d = {k: check_number("Design", k, getattr(design, k)) for k in _DESIGN_FIELDS}
 
     def joints(field: str, values: Sequence[float]) -> tuple[float, ...]:

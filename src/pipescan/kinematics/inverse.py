@@ -111,8 +111,9 @@ def _raise_first_bad(
     label = f"{sample_label('x', first)} = {np.array2string(x[first], precision=9)}"
     if unreachable[first]:
         raise UnreachableError(
-            f"{label} is unreachable: X^2 + Y^2 = {float(rr[first]) + design.zk**2:.6g} m^2 "
-            f"< zk^2 = {design.zk**2:.6g} m^2 (inside the type-1 cylinder of radius |zk|)"
+            f"{label} is unreachable: X^2 + Y^2 = {float(rr[first]) + design.zk * design.zk:.6g} "
+            f"m^2 < zk^2 = {design.zk * design.zk:.6g} m^2 (inside the type-1 cylinder of "
+            "radius |zk|)"
         )
     rho = math.sqrt(abs(float(rr[first])))
     d3 = math.sqrt(float(d2[first])) if np.isfinite(d2[first]) else float("nan")
@@ -152,33 +153,49 @@ def _inverse_core(
     """Branch ``(sv, sd)`` of the inverse; returns ``(q, ok)`` (``ok`` None when all are ok)."""
     X, Y, Z, phi = x[..., 0], x[..., 1], x[..., 2], x[..., 3]
     zk = design.zk
-    rr = X * X + Y * Y - zk * zk  # = rho^2 = V^2
-    v = np.sqrt(np.maximum(rr, 0.0))
-    if sv < 0:
-        v = -v
-    q = np.empty(x.shape)
-    q[..., 0] = np.arctan2(Y * v - X * zk, X * v + Y * zk)
-    g = phi - design.phik
-    rg, zg = mounting_offset(design, g)
-    p = v - design.a1 - rg  # = d3 sin(theta2)
-    c = Z - zg  # = d3 cos(theta2)
-    d2 = p * p + c * c
-    d3 = np.sqrt(d2)
-    if sd < 0:
-        d3 = -d3
-        p = -p
-        c = -c
-    q[..., 1] = np.arctan2(p, c)
-    q[..., 2] = d3
-    q[..., 3] = wrap_angle(g - q[..., 1])
+    with np.errstate(over="ignore", invalid="ignore"):  # overflow is found below, by sample
+        rr = X * X + Y * Y - zk * zk  # = rho^2 = V^2
+        v = np.sqrt(np.maximum(rr, 0.0))
+        if sv < 0:
+            v = -v
+        q = np.empty(x.shape)
+        q[..., 0] = np.arctan2(Y * v - X * zk, X * v + Y * zk)
+        g = phi - design.phik
+        rg, zg = mounting_offset(design, g)
+        p = v - design.a1 - rg  # = d3 sin(theta2)
+        c = Z - zg  # = d3 cos(theta2)
+        d2 = p * p + c * c
+        d3 = np.sqrt(d2)
+        if sd < 0:
+            d3 = -d3
+            p = -p
+            c = -c
+        q[..., 1] = np.arctan2(p, c)
+        q[..., 2] = d3
+        q[..., 3] = wrap_angle(g - q[..., 1])
+    overflow = ~(np.isfinite(rr) & np.isfinite(d2))
+    if overflow.any() and raise_errors:
+        _raise_overflow(x, overflow, design)
     tol2 = tol * tol
-    bad = (rr <= tol2) | (d2 <= tol2)
+    bad = (rr <= tol2) | (d2 <= tol2) | overflow
     if not bad.any():
         return q, None
     if raise_errors:
         _raise_first_bad(x, rr, d2, tol, design, (sv, sd))
     q[bad] = np.nan
     return q, ~bad
+
+
+def _raise_overflow(x: FloatArray, overflow: NDArray[np.bool_], design: Design) -> None:
+    """Raise for the first sample whose squares overflow, naming its largest component."""
+    first = first_index(overflow)
+    row = x[first]
+    comp = int(np.argmax(np.abs(row[:3])))
+    raise InputError(
+        f"{sample_label('x', first)}[{comp}] ({TASK_NAMES[comp]}) = {float(row[comp]):.6g} m: "
+        f"the inverse overflows (with zk = {design.zk:.6g} m, a1 = {design.a1:.6g} m; "
+        "positions and lengths must stay below about 1e154 m)"
+    )
 
 
 # on_error="raise" returns q; on_error="mask" returns (q, ok).
@@ -410,12 +427,20 @@ def arm_azimuth(design: Design, xyz: ArrayLike, *, sv: int = 1) -> FloatArray:
     p = as_batch("xyz", xyz, ("X", "Y", "Z"))
     X, Y = p[..., 0], p[..., 1]
     zk = design.zk
-    rr = X * X + Y * Y - zk * zk
+    with np.errstate(over="ignore", invalid="ignore"):
+        rr = X * X + Y * Y - zk * zk
+    if not np.isfinite(rr).all():
+        first = first_index(~np.isfinite(rr))
+        comp = int(np.argmax(np.abs(p[first][:2])))
+        raise InputError(
+            f"{sample_label('xyz', first)}[{comp}] = {float(p[first][comp]):.6g} m: too large, "
+            f"its square overflows (with zk = {zk:.6g} m)"
+        )
     if (rr < 0.0).any():
         first = first_index(rr < 0.0)
         raise UnreachableError(
             f"{sample_label('xyz', first)} = {np.array2string(p[first], precision=9)} is "
-            f"unreachable: X^2 + Y^2 < zk^2 = {zk**2:.6g} m^2"
+            f"unreachable: X^2 + Y^2 < zk^2 = {zk * zk:.6g} m^2"
         )
     v = sv * np.sqrt(rr)
     return np.arctan2(Y * v - X * zk, X * v + Y * zk)

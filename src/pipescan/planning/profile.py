@@ -223,6 +223,7 @@ def _from_ruckig(
     acceleration: NDArray[np.float64],
     jerk: NDArray[np.float64],
     what: str,
+    limits: str = "JointLimits.velocity, JointLimits.acceleration and JointLimits.jerk",
 ) -> MotionProfile:
     dof = start.shape[0]
     if np.array_equal(start, target):
@@ -247,11 +248,17 @@ def _from_ruckig(
         except ruckig.RuckigError as exc:
             last_error = str(exc).strip().splitlines()[0] if str(exc).strip() else repr(exc)
             continue
+        except ValueError as exc:  # a result code the binding has no name for (-101, ...)
+            last_error = f"result code {str(exc).split(' ', 1)[0]}"
+            continue
         if result in (ruckig.Result.Working, ruckig.Result.Finished):
             break
         last_error = str(result)
     else:
-        raise LimitError(f"{what}: ruckig found no profile ({last_error})")
+        raise LimitError(
+            f"{what}: ruckig found no profile ({last_error[:120]}); "
+            f"{limits} may be far too small or too large for the distance"
+        )
     return _collect(traj, start, target)
 
 
@@ -332,6 +339,7 @@ def path_profile(length: float, speed: float, acceleration: float, jerk: float) 
         amax.reshape(1),
         jmax.reshape(1),
         f"path of length {s:.6g} m",
+        "MotionSpec.speed, MotionSpec.acceleration and MotionSpec.jerk",
     )
 
 
