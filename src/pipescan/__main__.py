@@ -3,9 +3,9 @@
 import sys
 
 try:
-    from pipescan.cli import main
+    from pipescan.cli import entry
 except KeyboardInterrupt:  # Ctrl-C while the command line is still loading
     sys.stderr.write("pipescan: interrupted\n")
     raise SystemExit(130) from None
 
-raise SystemExit(main())
+entry()

@@ -26,7 +26,7 @@ from typing import NoReturn
 
 from pipescan.errors import PipescanError
 
-__all__ = ["main", "build_parser", "one_line", "MAX_LINE"]
+__all__ = ["main", "entry", "build_parser", "one_line", "MAX_LINE"]
 
 #: Longest error line printed (a longer one keeps its start and its end).
 MAX_LINE = 400
@@ -113,6 +113,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     except _Terminated:
         _fail("pipescan: terminated")
         return 143
+
+
+def entry() -> NoReturn:
+    """The ``pipescan`` program: :func:`main`, then exit with its code.
+
+    Once the outcome is known, ``SIGINT`` and ``SIGTERM`` are ignored, so that a signal while
+    the interpreter shuts down neither prints a traceback nor kills the process silently.
+    """
+    try:
+        code = main()
+        _ignore_signals()
+    except KeyboardInterrupt:  # between the end of the command and the line above
+        _ignore_signals()
+        _fail("pipescan: interrupted")
+        code = 130
+    except _Terminated:
+        _ignore_signals()
+        _fail("pipescan: terminated")
+        code = 143
+    raise SystemExit(code)
+
+
+def _ignore_signals() -> None:
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, signal.SIG_IGN)
 
 
 def _guarded(argv: Sequence[str] | None) -> int:

@@ -78,11 +78,8 @@ def _check_values(data: object) -> None:
                 continue  # nan and inf are refused by each key's own rule
             if abs(value) > MAX_MAGNITUDE:
                 key, index = _dotted(path)
-                shown = (
-                    value
-                    if isinstance(value, float)
-                    else math.copysign(float(min(abs(value), 10**300)), value)
-                )  # an integer of 4000 digits is shown as a float, not echoed digit by digit
+                # an integer of 4000 digits is shown as a float, not echoed digit by digit
+                shown = float(min(abs(value), 10**300)) * (1 if value > 0 else -1)
                 raise ConfigError(key, f"must be at most {MAX_MAGNITUDE:g} in magnitude",
                                   value=shown, index=index)  # fmt: skip
 
