@@ -81,7 +81,9 @@ def _run(args: argparse.Namespace) -> int:
             print(f"wrote {out}: setup.json, scan-plan.nde, triggers.csv ({len(nde.triggers)} "
                   f"triggers, every {1e3 * nde.step:g} mm along the sweeps)")  # fmt: skip
     except OSError as exc:
-        raise InputError(f"-o {out}: cannot write the export there: {exc.strerror or exc}") from None
+        raise InputError(
+            f"-o {out}: cannot write the export there: {exc.strerror or exc}"
+        ) from None
     return 0
 
 
@@ -107,8 +109,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "0: every sample)")  # fmt: skip
     p.add_argument("--units", metavar="ANGLE,LENGTH",
                    help="pvt: units of the table, rad|deg and m|mm (default rad,m)")  # fmt: skip
-    p.add_argument("--counts-per-unit", metavar="C[,C,C,C]",
-                   help="pvt: encoder counts per unit, one for all joints or one per joint")
+    p.add_argument(
+        "--counts-per-unit",
+        metavar="C[,C,C,C]",
+        help="pvt: encoder counts per unit, one for all joints or one per joint",
+    )
     p.add_argument("--scan-step", type=float, metavar="M",
                    help="nde: distance between triggers along a sweep [m] (default: the "
                         "plan's acquisition.scan_step, else 0.001)")  # fmt: skip

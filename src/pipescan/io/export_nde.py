@@ -111,7 +111,9 @@ def plan_triggers(plan: PlanDirectory, step: float) -> Triggers:
     side_codes = plan.codes("side")
     rows: dict[str, list[NDArray[np.generic]]] = {k: [] for k in TRIGGER_COLUMNS}
     signs: dict[int, float] = {}
-    start, span = float(cfg.scan.start_angle), float(cfg.scan.span)
+    given = cfg.scan.start_angle
+    start = float(cfg.weld.default_start if given is None else given)
+    span = float(cfg.weld.max_span(start) if cfg.scan.span is None else cfg.scan.span)
     for number, (a, b) in enumerate(_runs(plan.is_kind(kind), seg)):
         ss = np.maximum.accumulate(s[a:b])
         target = _targets(ss, step)
@@ -128,8 +130,9 @@ def plan_triggers(plan: PlanDirectory, step: float) -> Triggers:
         code = int(side_codes[a])
         side = SIDE_CODES[code]
         if code not in signs:
-            signs[code] = side_sign(cfg.weld, side, x[np.flatnonzero((side_codes == code)
-                                                                     & plan.is_kind(kind)), :3])
+            signs[code] = side_sign(
+                cfg.weld, side, x[np.flatnonzero((side_codes == code) & plan.is_kind(kind)), :3]
+            )
         u, v = nde_coordinates(cfg.weld, side, pp, start, span, signs[code])
         rows["sweep"].append(np.full(tt.size, number, dtype=np.int64))
         rows["side"].append(np.full(tt.size, code, dtype=np.int64))
@@ -232,9 +235,12 @@ def properties_document() -> dict[str, object]:
     now = datetime.datetime.now(datetime.UTC).replace(microsecond=0)
     return {
         "$schema": f"./Properties-Schema-{NDE_VERSION}.json",
-        "file": {"creationDate": now.isoformat().replace("+00:00", "Z"),
-                 "formatVersion": NDE_VERSION, "createdByAppName": "pipescan",
-                 "createdByAppVersion": __version__},  # fmt: skip
+        "file": {
+            "creationDate": now.isoformat().replace("+00:00", "Z"),
+            "formatVersion": NDE_VERSION,
+            "createdByAppName": "pipescan",
+            "createdByAppVersion": __version__,
+        },  # fmt: skip
         "methods": ["UT"],
     }
 

@@ -24,7 +24,7 @@ from pipescan.io.atomic import atomic_writer
 from pipescan.io.knots import KnotSelection, select_knots
 from pipescan.io.plan_dir import PlanDirectory
 
-__all__ = ["PVT_COLUMNS", "PvtUnits", "PvtExport", "parse_units", "write_pvt"]
+__all__ = ["PVT_COLUMNS", "PvtUnits", "PvtExport", "joint_units", "parse_units", "write_pvt"]
 
 #: The columns of the table, in order.
 PVT_COLUMNS = ("t", "q1", "q2", "q3", "q4", "dq1", "dq2", "dq3", "dq4")

@@ -154,9 +154,7 @@ def _flow_words(words: Iterable[str]) -> str:
     return "[" + ", ".join(words) + "]"
 
 
-def _write_bag(
-    path: Path, t: np.ndarray, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray
-) -> None:
+def _write_bag(path: Path, t: np.ndarray, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> None:
     from rosbags.rosbag2 import StoragePlugin, Writer
     from rosbags.typesys import Stores, get_typestore
 
