@@ -32,6 +32,7 @@ __all__ = ["main", "entry", "build_parser", "one_line", "MAX_LINE"]
 MAX_LINE = 400
 
 _COMMAND_MODULES = (
+    "pipescan.cli.export",  # export
     "pipescan.cli.kinematics",  # fk, ik
     "pipescan.cli.paper",  # paper
     "pipescan.cli.plan",  # plan, example-config
