@@ -88,3 +88,31 @@ def split_block(block, sizes):
 def split():
     """``split(block, sizes)``: a block cut into consecutive blocks."""
     return split_block
+
+
+# --------------------------------------------------------------------------------------------
+# a small planned scan and its plan page (two sides of a short girth-weld arc), for the page
+# --------------------------------------------------------------------------------------------
+SMALL_PLAN_SPAN = 0.6  # rad of the girth weld scanned: 16 sweeps a side, a plan in ~2 s
+
+
+def small_config_text(span: float = SMALL_PLAN_SPAN, pattern: str = "meander") -> str:
+    """A working circumferential config (both sides) scanning ``span`` rad of the weld."""
+    import re
+
+    from pipescan.io.config import example_config
+
+    text = example_config("circumferential", pattern)
+    return re.sub(r"(?m)^span = .*$", f"span = {span!r}", text)
+
+
+@pytest.fixture(scope="session")
+def small_plan_page(tmp_path_factory):
+    """``(plan, path)``: the small plan and its ``plan.html``."""
+    from pipescan.io.config import config_from_text
+    from pipescan.planning.planner import plan_scan
+    from pipescan.plotting.page import write_plan_page
+
+    plan = plan_scan(config_from_text(small_config_text(), source="small.toml"))
+    path = write_plan_page(plan, tmp_path_factory.mktemp("page") / "plan.html")
+    return plan, path

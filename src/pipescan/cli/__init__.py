@@ -25,6 +25,7 @@ from pipescan.errors import PipescanError
 __all__ = ["main", "build_parser"]
 
 _COMMAND_MODULES = (
+    "pipescan.cli.batch",  # batch
     "pipescan.cli.kinematics",  # fk, ik
     "pipescan.cli.paper",  # paper
     "pipescan.cli.plan",  # plan, example-config

@@ -27,7 +27,7 @@ if TYPE_CHECKING:
     from pipescan.planning.plan_config import PlanConfig
     from pipescan.planning.planner import SampleBudget, StreamedPlan
 
-__all__ = ["register"]
+__all__ = ["plan_into", "register"]
 
 #: Violations listed in the summary (all are in report.json).
 SUMMARY_VIOLATIONS = 5
@@ -176,23 +176,52 @@ def _check_replaceable(out: Path) -> None:
 
 
 def _plan(args: argparse.Namespace) -> int:
-    from pipescan.errors import InputError, ParameterError, SingularityError, UnreachableError
-    from pipescan.io import export
-    from pipescan.io.config import as_config_error, load_config
+    from pipescan.io.config import load_config
 
     config = load_config(args.config)
-    out = Path(args.out)
+    update, close = _progress_bar()
+    try:
+        code, streamed, written = plan_into(
+            config, Path(args.out), plots=not args.no_plots, binary=args.binary,
+            animate=Path(args.animate) if args.animate else None, progress=update,
+        )  # fmt: skip
+    finally:
+        close()
+    print(_summary(streamed, written))
+    return code
+
+
+def plan_into(
+    config: PlanConfig,
+    out: Path,
+    *,
+    plots: bool = True,
+    binary: bool = False,
+    animate: Path | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> tuple[int, StreamedPlan, list[Path]]:
+    """Plan ``config`` into the directory ``out`` as ``pipescan plan`` does (``pipescan batch``
+    plans each row with it).
+
+    Returns the exit code (0 pass, 1 fail), the plan and the files written; bad input raises
+    :class:`~pipescan.errors.InputError` (exit 2) and leaves ``out`` as it was.
+    """
+    from pipescan.errors import InputError, ParameterError, SingularityError, UnreachableError
+    from pipescan.io import export
+    from pipescan.io.config import as_config_error
+
     _check_output_dir(out)
     _check_replaceable(out)
-    gif = Path(args.animate) if args.animate else None
+    gif = animate
     if gif is not None:
         _check_animation_path(gif, out)
-    update, close = _progress_bar()
+    args = argparse.Namespace(no_plots=not plots, binary=binary)
     where = [f"-o {out}"]
     written: list[Path] = []
     try:
         with export.staged_directory(out) as stage:
-            streamed = _write_plan(args, config, stage, out, gif, update, written, where)
+            streamed = _write_plan(args, config, stage, out, gif, progress or _no_progress,
+                                   written, where)  # fmt: skip
     except (ParameterError, UnreachableError, SingularityError) as exc:
         raise as_config_error(exc) from None
     except OSError as exc:
@@ -201,10 +230,11 @@ def _plan(args: argparse.Namespace) -> int:
                 gif.unlink()  # the plan did not land: no animation of it either
         reason = exc.strerror or exc
         raise InputError(f"{where[-1]}: cannot write the plan there: {reason}") from None
-    finally:
-        close()
-    print(_summary(streamed, written))
-    return 0 if streamed.report.ok else 1
+    return (0 if streamed.report.ok else 1), streamed, written
+
+
+def _no_progress(done: int, total: int) -> None:
+    """No progress bar."""
 
 
 #: Fewest bytes a sample takes in the files (a CSV row of 30 numbers, an HDF5 row of 30).

@@ -54,10 +54,12 @@ PAGE_SCRIPT = """
 window.pipescanErrors = window.pipescanErrors || [];
 window.addEventListener('error', function (e) { window.pipescanErrors.push(String(e.message)); });
 (function () {
+  var T = window.pipescanTimes = {start: performance.now()};
   var P = window.PIPESCAN;
   var config = {responsive: true, displaylogo: false};
   var scene = document.getElementById('scene-plot');
   Plotly.newPlot(scene, P.scene.data, P.scene.layout, config);
+  T.scene = performance.now();
   var arm = P.scene.data.findIndex(function (t) { return t.name === P.armTrace; });
   var slider = document.getElementById('time');
   var label = document.getElementById('time-label');
@@ -83,8 +85,11 @@ window.addEventListener('error', function (e) { window.pipescanErrors.push(Strin
   });
   window.pipescanShowPose = show;
   show(0);
+  T.pose = performance.now();
   Plotly.newPlot('joints-plot', P.joints.data, P.joints.layout, config);
+  T.joints = performance.now();
   Plotly.newPlot('margins-plot', P.margins.data, P.margins.layout, config);
+  T.margins = performance.now();
   window.pipescanReady = true;
 })();
 """

@@ -43,6 +43,7 @@ POSES = 600
 ARM_TRACE = "manipulator"
 _MESH_MAX = (49, 17)  # grid points drawn per pipe mesh, around and along
 _TRACK_STEP = 2e-3  # ribbon vertex spacing along a sweep [m]
+_TRACK_WIDTH = 32  # ribbon grid points in a run along a segment
 _LIFT = 3e-4  # ribbons drawn this far off the surface, so the pipe does not hide them [m]
 
 
@@ -97,21 +98,30 @@ def _path(traj: Trajectory) -> list[dict[str, object]]:
     return traces
 
 
-def track_ribbon(plan: Plan, side: SideCoverage) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-    """The band each scan segment of ``side`` examines, as a triangle mesh on the surface.
+def _chunks(pts: NDArray[np.float64], width: int) -> list[NDArray[np.float64]]:
+    """``pts`` (n, ...) cut into runs of ``width`` points that share their end points, the
+    last run padded with its last point."""
+    out = []
+    for a in range(0, max(len(pts) - 1, 1), width - 1):
+        run = pts[a : a + width]
+        out.append(np.concatenate([run, np.repeat(run[-1:], width - len(run), axis=0)]))
+    return out
+
+
+def track_ribbon(plan: Plan, side: SideCoverage) -> NDArray[np.float64]:
+    """The band each scan segment of ``side`` examines, as a grid of points on the surface.
 
     Along a sweep the band is the footprint wide along the weld; along a line scan (``path``
     segments) it is the footprint wide across the weld. The edges are the transducer points
     moved half a footprint along the surface's tangent (across the weld: the direction to the
     weld centreline; along it: that direction turned about the surface normal), lifted a
-    little off the surface.
+    little off the surface. The points along a segment are those 2 mm apart on its path.
 
     Returns
     -------
-    vertices : ndarray, shape (n, 3) [m]
-        Left and right edge points, in pairs.
-    triangles : ndarray, shape (k, 3) of int
-        Vertex indices, two triangles between consecutive pairs of a segment.
+    ndarray, shape (3 r, w, 3) [m]
+        For each run of ``w`` points of a segment, its left edge, its right edge and a row of
+        NaN (a break, which a surface plot leaves open).
     """
     traj = plan.trajectory
     code = next(i for i, s in enumerate(SIDE_CODES) if s.value == side.side)
@@ -119,9 +129,7 @@ def track_ribbon(plan: Plan, side: SideCoverage) -> tuple[NDArray[np.float64], N
     seg = np.asarray(traj.segment)
     x = np.asarray(traj.x)[:, :3]
     starts, ends = segment_runs(traj)
-    verts: list[NDArray[np.float64]] = []
-    tris: list[NDArray[np.int64]] = []
-    count = 0
+    rows: list[NDArray[np.float64]] = []
     for a, b in zip(starts, ends, strict=True):
         kind = traj.kinds[int(seg[a])]
         if kind not in (SegmentKind.SWEEP, SegmentKind.PATH) or int(traj.side[a]) != code:
@@ -134,30 +142,26 @@ def track_ribbon(plan: Plan, side: SideCoverage) -> tuple[NDArray[np.float64], N
         across = np.cross(normal, toward) if kind is SegmentKind.SWEEP else toward
         half = 0.5 * side.footprint * across
         lifted = pts - _LIFT * normal
-        pair = np.stack([lifted - half, lifted + half], axis=1).reshape(-1, 3)
-        i = count + 2 * np.arange(len(pts) - 1)
-        tris.append(np.concatenate([np.stack([i, i + 1, i + 2], -1),
-                                    np.stack([i + 1, i + 3, i + 2], -1)]))  # fmt: skip
-        verts.append(pair)
-        count += len(pair)
-    if not verts:
-        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)
-    return np.concatenate(verts), np.concatenate(tris).astype(np.int64)
+        edges = np.stack([lifted - half, lifted + half, np.full_like(pts, np.nan)], axis=1)
+        rows.extend(_chunks(edges, _TRACK_WIDTH))
+    if not rows:
+        return np.zeros((0, _TRACK_WIDTH, 3))
+    return np.concatenate([r.transpose(1, 0, 2) for r in rows])
 
 
 def _tracks(plan: Plan) -> list[dict[str, object]]:
     if plan.coverage is None:
         return []
     traces: list[dict[str, object]] = []
+    colour = [[0, "#1f77b4"], [1, "#1f77b4"]]
     for side in plan.coverage.sides:
-        v, tri = track_ribbon(plan, side)
-        if not len(tri):
+        grid = track_ribbon(plan, side)
+        if not len(grid):
             continue
         traces.append({
-            "type": "mesh3d", "name": f"coverage track: {side.side}", "showlegend": True,
-            "x": coords(v[:, 0]), "y": coords(v[:, 1]), "z": coords(v[:, 2]),
-            "i": tri[:, 0].tolist(), "j": tri[:, 1].tolist(), "k": tri[:, 2].tolist(),
-            "color": "#1f77b4", "opacity": 0.3, "flatshading": True, "hoverinfo": "name",
+            "type": "surface", "name": f"coverage track: {side.side}", "showlegend": True,
+            "x": coords(grid[..., 0]), "y": coords(grid[..., 1]), "z": coords(grid[..., 2]),
+            "colorscale": colour, "showscale": False, "opacity": 0.45, "hoverinfo": "name",
         })  # fmt: skip
     return traces
 
