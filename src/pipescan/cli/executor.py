@@ -110,6 +110,6 @@ def _on_cluster(func: Callable[[J], R], jobs: Sequence[J], address: str, bar: ob
     with client:
         futures = client.map(func, list(jobs), pure=False)
         index = {f.key: i for i, f in enumerate(futures)}
-        for future in as_completed(futures):
+        for future in as_completed(futures, loop=client.loop):
             yield index[future.key], future.result()
             bar.update(1)  # type: ignore[attr-defined]
