@@ -80,7 +80,7 @@ def test_coverage_tracks_are_a_footprint_wide_on_the_surface(small_plan_page):
 def test_scan_plan_document_lists_each_pass(small_plan_page):
     plan, path = small_plan_page
     text = path.read_text(encoding="utf-8")
-    doc = text[text.index('<section id="scan-plan"'):]
+    doc = text[text.index('<section id="scan-plan"') :]
     for head in ("Part", "Probe and wedge", "Passes", "Coverage", "Limits and margins", "Causes"):
         assert f"<h3>{head}</h3>" in doc
     for p in plan.paths:
@@ -124,7 +124,8 @@ def test_script_json_cannot_close_the_script():
     text = script_json({"s": "</script><!--"})
     assert "</" not in text and "<!--" not in text
     assert json.loads(text.replace("<\\/", "</").replace("<\\!--", "<!--")) == {
-        "s": "</script><!--"}
+        "s": "</script><!--"
+    }
 
 
 @pytest.mark.parametrize("x", [123456.789, -0.000123456789, 0.0, float("nan")])
@@ -134,3 +135,33 @@ def test_values_keep_six_significant_digits(x):
         assert got is None
     else:
         assert got == pytest.approx(x, rel=5e-6, abs=0)
+
+
+def test_joint_plots_reach_the_trajectory_extremes(small_plan_page):
+    plan, path = small_plan_page
+    _, data = _page_data(path)
+    traces = {t["name"]: t for t in data["joints"]["data"] if t["name"] != "joint limit"}
+    traj = plan.trajectory
+    scale = np.array([180 / np.pi, 180 / np.pi, 1.0, 180 / np.pi])
+    names = ("\u03b8\u2081", "\u03b8\u2082", "d\u2083", "\u03b8\u2084")
+    for quantity, arr in (("position", traj.q), ("speed", traj.dq), ("acceleration", traj.ddq)):
+        full = np.asarray(arr) * scale
+        for j, name in enumerate(names):
+            trace = traces[f"{name} {quantity}"]
+            x, y = np.asarray(trace["x"], float), np.asarray(trace["y"], float)
+            assert x.shape == y.shape and np.all(np.diff(x) >= 0)
+            assert y.max() == pytest.approx(full[:, j].max(), rel=1e-5, abs=1e-9)
+            assert y.min() == pytest.approx(full[:, j].min(), rel=1e-5, abs=1e-9)
+
+
+def test_plan_writes_the_page_beside_the_pictures(tmp_path):
+    from conftest import small_config_text
+
+    from pipescan.cli import main
+
+    config = tmp_path / "c.toml"
+    config.write_text(small_config_text(0.2, "simple"), encoding="utf-8")
+    assert main(["plan", str(config), "-o", str(tmp_path / "a")]) == 0
+    assert (tmp_path / "a" / "plan.html").is_file() and (tmp_path / "a" / "scene.png").is_file()
+    assert main(["plan", str(config), "-o", str(tmp_path / "b"), "--no-plots"]) == 0
+    assert not (tmp_path / "b" / "plan.html").exists()

@@ -101,6 +101,7 @@ def joints_chart(plan: Plan) -> Figure:
     data: list[Figure] = []
     layout: dict[str, object] = {}
     for c, arr in enumerate((traj.q, traj.dq, traj.ddq)):
+        # per joint its own kept times: tt and yy both (m, 4)
         tt, yy = decimate_series(t, np.asarray(arr) * scales, COLUMNS, axis=0)
         for j in range(4):
             n = 3 * j + c + 1
@@ -109,7 +110,8 @@ def joints_chart(plan: Plan) -> Figure:
                       (-float(lim.acceleration[j]), float(lim.acceleration[j])))[c]  # fmt: skip
             scaled = (bounds[0] * scales[j], bounds[1] * scales[j])
             drawn, note = _drawn_limits(yy[:, j], scaled)
-            data.append(_line(tt, yy[:, j], n, f"{_JOINTS[j]} {_QUANTITIES[c]}", legend=n == 1))
+            name = f"{_JOINTS[j]} {_QUANTITIES[c]}"
+            data.append(_line(tt[:, j], yy[:, j], n, name, legend=n == 1))
             for v in drawn:
                 data.append(
                     _limit(

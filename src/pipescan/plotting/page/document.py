@@ -32,7 +32,7 @@ def _mm(value: object) -> str:
 
 
 def _pct(value: object) -> str:
-    return f"{100 * float(value):.1f} %" if isinstance(value, int | float) else "&ndash;"
+    return f"{100 * float(value):.1f} %" if isinstance(value, int | float) else "\u2013"
 
 
 def _table(obj: object) -> str:
@@ -42,8 +42,10 @@ def _table(obj: object) -> str:
 def pass_rows(plan: Plan, report: Mapping[str, object]) -> list[dict[str, str]]:
     """One row per pass (side), in scan order: side, mount, offset, sweep length, index step,
     skew error, speed, stations, index-point band and the pass's scan time."""
-    scan = report.get("scan") if isinstance(report.get("scan"), Mapping) else {}
-    assert isinstance(scan, Mapping)
+    scan: dict[str, object] = dict(report.get("scan") or {})  # type: ignore[call-overload]
+    if plan.scan is not None:  # the values as planned, "auto" resolved
+        scan.update(offset=plan.scan.offset, sweep_length=plan.scan.sweep_length,
+                    spacing=plan.scan.spacing)  # fmt: skip
     motion = report.get("motion") if isinstance(report.get("motion"), Mapping) else {}
     assert isinstance(motion, Mapping)
     traj = plan.trajectory
@@ -57,14 +59,14 @@ def pass_rows(plan: Plan, report: Mapping[str, object]) -> list[dict[str, str]]:
         duration = float(np.sum(np.asarray(traj.segment_duration)[(passes == i) & scan_kind]))
         row = {
             "pass": str(i + 1), "side": path.side.value,
-            "probe mount [deg]": "&ndash;" if cov is None else f"{cov.mount_deg:g}",
+            "probe mount [deg]": "\u2013" if cov is None else f"{cov.mount_deg:g}",
             "offset": _mm(scan.get("offset")),
             "sweep length": _mm(scan.get("sweep_length")),
             "index step": _mm(scan.get("spacing")),
-            "max skew error": "&ndash;" if cov is None else f"{cov.skew_max[0]:.1f} deg",
+            "max skew error": "\u2013" if cov is None else f"{cov.skew_max[0]:.1f} deg",
             "speed": _mm(motion.get("speed")).replace(" mm", " mm/s"),
-            "stations": "&ndash;" if cov is None else str(cov.stations),
-            "index-point band": "&ndash;" if cov is None else
+            "stations": "\u2013" if cov is None else str(cov.stations),
+            "index-point band": "\u2013" if cov is None else
             f"{cov.band.min() * _MM:.1f} to {cov.band.max() * _MM:.1f} mm",
             "scan time": f"{duration:.1f} s",
         }  # fmt: skip
@@ -86,7 +88,7 @@ def _coverage(plan: Plan, report: Mapping[str, object]) -> str:
             "side": side.side,
             "surface: max pitch": "line scan" if pitch is None else
             f"{pitch[0] * _MM:.2f} mm at u = {pitch[1] * _MM:.0f} mm",
-            "surface: min overlap": "&ndash;" if side.min_overlap is None else
+            "surface: min overlap": "\u2013" if side.min_overlap is None else
             f"{side.min_overlap:.3f} (at least {format_value(checks.get('min_overlap'))})",
             "volume: min": f"{_pct(vol)} at u = {vol_u * _MM:.0f} mm",
         })  # fmt: skip
@@ -113,22 +115,22 @@ def _limits(plan: Plan, report: Mapping[str, object]) -> str:
 
     rows = [
         {"quantity": "min |d3| (type-2 margin)", "value": f"{num('min_d3_m'):.4f} m",
-         "limit": f"&ge; {format_value(checks.get('min_d3'))} m"},
+         "limit": f"\u2265 {format_value(checks.get('min_d3'))} m"},
         {"quantity": "min |rho| (type-1 margin)", "value": f"{num('min_rho_m'):.4f} m",
-         "limit": f"&ge; {format_value(checks.get('min_rho'))} m"},
+         "limit": f"\u2265 {format_value(checks.get('min_rho'))} m"},
         {"quantity": "max probe tilt", "value": f"{num('max_tilt_deg'):.2f} deg",
-         "limit": f"&le; {format_value(checks.get('tilt_limit_deg'))} deg"},
+         "limit": f"\u2264 {format_value(checks.get('tilt_limit_deg'))} deg"},
     ]  # fmt: skip
     clearance = report.get("min_transit_clearance_m")
     if isinstance(clearance, int | float):
         rows.append({"quantity": "min clearance off the pipes (approach, retract)",
-                     "value": f"{clearance:.4f} m", "limit": "&ge; 0 m"})  # fmt: skip
+                     "value": f"{clearance:.4f} m", "limit": "\u2265 0 m"})  # fmt: skip
     speeds = report.get("max_abs_dq")
     if isinstance(speeds, list):
         for j, v in enumerate(speeds[:4]):
             unit = "m/s" if j == 2 else "rad/s"
             rows.append({"quantity": f"max joint {j + 1} speed", "value": f"{float(v):.4g} {unit}",
-                         "limit": f"&le; {float(lim.velocity[j]):.4g} {unit}"})  # fmt: skip
+                         "limit": f"\u2264 {float(lim.velocity[j]):.4g} {unit}"})  # fmt: skip
     return records_table(rows)
 
 

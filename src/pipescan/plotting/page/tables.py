@@ -25,7 +25,7 @@ _OWN_SECTION = ("schema", "ok", "violations", "causes")
 def format_value(value: object) -> str:
     """One value as escaped HTML text: floats to 6 significant digits, lists joined."""
     if value is None:
-        return "&ndash;"
+        return "\u2013"
     if isinstance(value, bool):
         return "yes" if value else "no"
     if isinstance(value, float):
