@@ -2,7 +2,8 @@
 
 ``pipescan plan [CONFIG] [-o DIR] [--no-plots] [--binary] [--animate FILE.gif]`` plans the scan of
 CONFIG (the built-in default without it) and writes ``DIR/trajectory.csv`` (and
-``DIR/trajectory.h5``) block by block while planning, then ``DIR/report.json`` and the pictures.
+``DIR/trajectory.h5``) block by block while planning, then ``DIR/report.json``, the pictures
+and ``DIR/plan.html`` (the plan page).
 Every file goes into a staging directory beside ``DIR`` that replaces ``DIR`` whole at the end,
 so ``DIR`` never mixes two runs; bad input leaves nothing. Exit 0 if the plan passes every
 check, 1 if it violates one (files still written), 2 on bad input.
@@ -314,6 +315,9 @@ def _write_plan(
         from pipescan.plotting.plan import write_plan_figures
 
         written.extend(out / p.name for p in write_plan_figures(plan, stage))
+        from pipescan.plotting.page import PAGE_NAME, write_plan_page
+
+        written.append(out / write_plan_page(plan, stage / PAGE_NAME).name)
     if gif is not None:
         from pipescan.plotting.animation import write_animation
 

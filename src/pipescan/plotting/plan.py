@@ -51,8 +51,7 @@ def write_plan_figures(plan: Plan, out_dir: str | os.PathLike[str]) -> list[Path
 
     Files: ``scene.png`` (3D scene), ``joints.png`` (joint positions, speeds, accelerations
     against time with limits), ``margins.png`` (singularity margins and probe tilt with
-    thresholds), for meandering scans ``spacing.png`` (sweep spacing error per gap), and
-    ``plan.html``, the self-contained plan page (:mod:`pipescan.plotting.page`).
+    thresholds) and, for meandering scans, ``spacing.png`` (sweep spacing error per gap).
 
     Parameters
     ----------
@@ -89,7 +88,4 @@ def _write_all(plan: Plan, out: Path) -> list[Path]:
     fig = spacing_figure(plan)
     if fig is not None:
         written.append(save_figure(fig, out / "spacing.png"))
-    from pipescan.plotting.page import PAGE_NAME, write_plan_page
-
-    written.append(write_plan_page(plan, out / PAGE_NAME))
     return written
