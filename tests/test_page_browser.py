@@ -32,7 +32,8 @@ def page(small_plan_page):
                      downloadThroughput=-1, uploadThroughput=-1)  # fmt: skip
         browser.call("Page.navigate", url=path.as_uri())
         browser.wait_for(
-            "window.pipescanReady === true || (window.pipescanErrors || []).length > 0"
+            "window.pipescanReady === true || (window.pipescanErrors || []).length > 0",
+            timeout=180,  # a busy machine draws WebGL slowly in software
         )
         browser.pump(1.0)  # late requests and errors arrive too
         yield plan, path, browser

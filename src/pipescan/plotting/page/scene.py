@@ -129,21 +129,27 @@ def track_ribbon(plan: Plan, side: SideCoverage) -> NDArray[np.float64]:
     seg = np.asarray(traj.segment)
     x = np.asarray(traj.x)[:, :3]
     starts, ends = segment_runs(traj)
-    rows: list[NDArray[np.float64]] = []
+    pieces: list[tuple[NDArray[np.float64], bool]] = []  # (points, along a sweep)
     for a, b in zip(starts, ends, strict=True):
         kind = traj.kinds[int(seg[a])]
         if kind not in (SegmentKind.SWEEP, SegmentKind.PATH) or int(traj.side[a]) != code:
             continue
         pts = x[a:b][thin_path(x[a:b], _TRACK_STEP)]
-        if len(pts) < 2:
-            continue
-        _, _, toward = plan.weld.weld_coordinates(weld_side, pts)
-        normal = plan.weld.surface(weld_side).inward_normal(pts)
-        across = np.cross(normal, toward) if kind is SegmentKind.SWEEP else toward
-        half = 0.5 * side.footprint * across
-        lifted = pts - _LIFT * normal
-        edges = np.stack([lifted - half, lifted + half, np.full_like(pts, np.nan)], axis=1)
-        rows.extend(_chunks(edges, _TRACK_WIDTH))
+        if len(pts) >= 2:
+            pieces.append((pts, kind is SegmentKind.SWEEP))
+    rows: list[NDArray[np.float64]] = []
+    if pieces:  # the surface's directions at every point at once
+        every = np.concatenate([p for p, _ in pieces])
+        _, _, toward_all = plan.weld.weld_coordinates(weld_side, every)
+        normal_all = plan.weld.surface(weld_side).inward_normal(every)
+        bounds = np.cumsum([0] + [len(p) for p, _ in pieces])
+        for (pts, sweep), i0, i1 in zip(pieces, bounds[:-1], bounds[1:], strict=True):
+            toward, normal = toward_all[i0:i1], normal_all[i0:i1]
+            across = np.cross(normal, toward) if sweep else toward
+            half = 0.5 * side.footprint * across
+            lifted = pts - _LIFT * normal
+            edges = np.stack([lifted - half, lifted + half, np.full_like(pts, np.nan)], axis=1)
+            rows.extend(_chunks(edges, _TRACK_WIDTH))
     if not rows:
         return np.zeros((0, _TRACK_WIDTH, 3))
     return np.concatenate([r.transpose(1, 0, 2) for r in rows])
