@@ -1,7 +1,8 @@
 """The page's 3D scene: pipes, weld, transducer path by kind, coverage tracks, and the arm.
 
 Everything is a plotly trace as a plain dict (the page's script draws them): pipe meshes as
-semi-transparent surfaces, the weld centreline, the path through the samples that draw it at
+semi-transparent triangle meshes (a ``mesh3d`` redraws far faster than a ``surface`` when the
+arm moves), the weld centreline, the path through the samples that draw it at
 1 mm (:func:`~pipescan.plotting.scene3d.path_samples`), each side's probe tracks as a ribbon
 one footprint wide, the clamp ring, and the manipulator (from
 :func:`~pipescan.kinematics.chain.link_points`) at the poses the time slider steps through.
@@ -33,7 +34,15 @@ if TYPE_CHECKING:  # pragma: no cover
     from pipescan.planning.planner import Plan
     from pipescan.planning.trajectory import Trajectory
 
-__all__ = ["ARM_TRACE", "DRAW_STEP", "POSES", "arm_poses", "scene_figure", "track_ribbon"]
+__all__ = [
+    "ARM_TRACE",
+    "DRAW_STEP",
+    "POSES",
+    "arm_poses",
+    "grid_mesh",
+    "scene_figure",
+    "track_ribbon",
+]
 
 #: Length of path drawn between two kept samples [m].
 DRAW_STEP = 1e-3
@@ -54,16 +63,44 @@ def _thin_grid(a: NDArray[np.float64]) -> NDArray[np.float64]:
     return a[np.ix_(*idx)]
 
 
+def grid_mesh(grid: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """A grid of points (r, c, 3) as a triangle mesh: its finite points, and two triangles for
+    each cell whose four corners are finite (a row of NaN breaks the surface there).
+
+    Returns
+    -------
+    vertices : ndarray, shape (n, 3)
+    triangles : ndarray, shape (k, 3) of int
+        Indices into ``vertices``.
+    """
+    r, c = grid.shape[:2]
+    finite = np.all(np.isfinite(grid), axis=-1)
+    index = np.full((r, c), -1, dtype=np.int64)
+    index[finite] = np.arange(int(finite.sum()))
+    a, b, d, e = index[:-1, :-1], index[:-1, 1:], index[1:, :-1], index[1:, 1:]
+    cell = (a >= 0) & (b >= 0) & (d >= 0) & (e >= 0)
+    tri = np.concatenate([np.stack([a[cell], b[cell], d[cell]], -1),
+                          np.stack([b[cell], e[cell], d[cell]], -1)])  # fmt: skip
+    return grid[finite], tri
+
+
+def _mesh(name: str, grid: NDArray[np.float64], colour: str, opacity: float,
+          legend: bool = True) -> dict[str, object]:  # fmt: skip
+    """A plotly ``mesh3d`` trace of a grid (see :func:`grid_mesh`), one flat colour."""
+    v, tri = grid_mesh(grid)
+    return {"type": "mesh3d", "name": name, "showlegend": legend, "x": coords(v[:, 0]),
+            "y": coords(v[:, 1]), "z": coords(v[:, 2]), "i": tri[:, 0].tolist(),
+            "j": tri[:, 1].tolist(), "k": tri[:, 2].tolist(), "color": colour,
+            "opacity": opacity, "flatshading": True, "hoverinfo": "name",
+            "lighting": {"ambient": 0.85, "diffuse": 0.3, "specular": 0.05}}  # fmt: skip
+
+
 def _pipes(plan: Plan) -> list[dict[str, object]]:
     traces: list[dict[str, object]] = []
     for i, (label, x, y, z) in enumerate(pipe_meshes(plan.weld)):
-        colour = PIPE_COLOURS[i % len(PIPE_COLOURS)]
-        traces.append({
-            "type": "surface", "name": label, "x": coords(_thin_grid(x)),
-            "y": coords(_thin_grid(y)), "z": coords(_thin_grid(z)), "opacity": 0.35,
-            "colorscale": [[0, colour], [1, colour]], "showscale": False, "hoverinfo": "name",
-            "showlegend": not label.endswith("(continued)"),
-        })  # fmt: skip
+        grid = np.stack([_thin_grid(np.asarray(a, dtype=float)) for a in (x, y, z)], axis=-1)
+        traces.append(_mesh(label, grid, PIPE_COLOURS[i % len(PIPE_COLOURS)], 0.35,
+                            legend=not label.endswith("(continued)")))  # fmt: skip
     return traces
 
 
@@ -159,16 +196,10 @@ def _tracks(plan: Plan) -> list[dict[str, object]]:
     if plan.coverage is None:
         return []
     traces: list[dict[str, object]] = []
-    colour = [[0, "#1f77b4"], [1, "#1f77b4"]]
     for side in plan.coverage.sides:
         grid = track_ribbon(plan, side)
-        if not len(grid):
-            continue
-        traces.append({
-            "type": "surface", "name": f"coverage track: {side.side}", "showlegend": True,
-            "x": coords(grid[..., 0]), "y": coords(grid[..., 1]), "z": coords(grid[..., 2]),
-            "colorscale": colour, "showscale": False, "opacity": 0.45, "hoverinfo": "name",
-        })  # fmt: skip
+        if len(grid):
+            traces.append(_mesh(f"coverage track: {side.side}", grid, "#1f77b4", 0.45))
     return traces
 
 
