@@ -154,14 +154,14 @@ def test_joint_plots_reach_the_trajectory_extremes(small_plan_page):
             assert y.min() == pytest.approx(full[:, j].min(), rel=1e-5, abs=1e-9)
 
 
-def test_plan_writes_the_page_beside_the_pictures(tmp_path):
+def test_plan_writes_no_page_without_pictures(tmp_path):
+    """(With pictures, the page is written: see the batch tests, whose rows plan as the plan
+    command does.)"""
     from conftest import small_config_text
 
     from pipescan.cli import main
 
     config = tmp_path / "c.toml"
     config.write_text(small_config_text(0.2, "simple"), encoding="utf-8")
-    assert main(["plan", str(config), "-o", str(tmp_path / "a")]) == 0
-    assert (tmp_path / "a" / "plan.html").is_file() and (tmp_path / "a" / "scene.png").is_file()
     assert main(["plan", str(config), "-o", str(tmp_path / "b"), "--no-plots"]) == 0
-    assert not (tmp_path / "b" / "plan.html").exists()
+    assert sorted(p.name for p in (tmp_path / "b").iterdir()) == ["report.json", "trajectory.csv"]
