@@ -88,6 +88,8 @@ def test_scan_plan_document_lists_each_pass(small_plan_page):
     ident = plan_identity(plan.report.to_dict(), plan.report.inputs)
     assert ident["config_hash"] in doc and ident["run_id"] in doc and ident["version"] in doc
     assert "Approved (Level III)" in doc
+    assert "&amp;" not in doc  # nothing escaped twice
+    assert "auto" not in doc.split("<h3>Passes</h3>")[1].split("<h3>")[0]  # values as planned
 
 
 def test_every_report_key_is_shown_even_new_ones():

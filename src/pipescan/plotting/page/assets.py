@@ -36,7 +36,6 @@ figure { margin: 10px 0; } figure img { max-width: 100%; border: 1px solid var(-
 .inputs { display: flex; gap: 16px; flex-wrap: wrap; align-items: flex-start; }
 .inputs h3 { margin: 4px 0; font-size: 14px; }
 .sign { margin-top: 24px; width: 100%; } .sign td { width: 30%; height: 32px; }
-.print-only { display: none; }
 @media print {
   @page { size: A4; margin: 14mm; }
   body { font-size: 10.5pt; }

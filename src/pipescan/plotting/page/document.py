@@ -135,7 +135,7 @@ def _limits(plan: Plan, report: Mapping[str, object]) -> str:
 
 
 def scan_plan_document(plan: Plan, report: Mapping[str, object],
-                       identity: Mapping[str, str], pictures: str = "") -> str:  # fmt: skip
+                       identity: Mapping[str, str]) -> str:  # fmt: skip
     """The scan-plan document as an HTML ``<section id="scan-plan">``.
 
     Parameters
@@ -145,8 +145,6 @@ def scan_plan_document(plan: Plan, report: Mapping[str, object],
         The plan's ``report.json`` object (its inputs in the file's words).
     identity : mapping
         ``run_id``, ``version`` and ``config_hash`` (:func:`pipescan.io.identity.plan_identity`).
-    pictures : str
-        HTML of the coverage pictures to print with the document.
     """
     weld = report.get("weld") if isinstance(report.get("weld"), Mapping) else {}
     assert isinstance(weld, Mapping)
@@ -177,7 +175,6 @@ def scan_plan_document(plan: Plan, report: Mapping[str, object],
 {_limits(plan, report)}
 <h3>Causes</h3>
 {cause_html}
-<div class="print-only">{pictures}</div>
 <table class="sign"><tr><th>Prepared by</th><td></td><th>Date</th><td></td></tr>
 <tr><th>Approved (Level III)</th><td></td><th>Date</th><td></td></tr></table>
 </section>"""
