@@ -81,6 +81,7 @@ def test_scan_plan_document_lists_each_pass(small_plan_page):
     plan, path = small_plan_page
     text = path.read_text(encoding="utf-8")
     doc = text[text.index('<section id="scan-plan"') :]
+    doc = doc[: doc.index("</section>")]
     for head in ("Part", "Probe and wedge", "Passes", "Coverage", "Limits and margins", "Causes"):
         assert f"<h3>{head}</h3>" in doc
     for p in plan.paths:
