@@ -33,6 +33,7 @@ MAX_LINE = 400
 
 _COMMAND_MODULES = (
     "pipescan.cli.export",  # export
+    "pipescan.cli.batch",  # batch
     "pipescan.cli.kinematics",  # fk, ik
     "pipescan.cli.paper",  # paper
     "pipescan.cli.plan",  # plan, example-config

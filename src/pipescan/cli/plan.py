@@ -2,7 +2,8 @@
 
 ``pipescan plan [CONFIG] [-o DIR] [--no-plots] [--binary] [--animate FILE.gif]`` plans the scan of
 CONFIG (the built-in default without it) and writes ``DIR/trajectory.csv`` (and
-``DIR/trajectory.h5``) block by block while planning, then ``DIR/report.json`` and the pictures.
+``DIR/trajectory.h5``) block by block while planning, then ``DIR/report.json``, the pictures
+and ``DIR/plan.html`` (the plan page).
 Every file goes into a staging directory beside ``DIR`` that replaces ``DIR`` whole at the end,
 so ``DIR`` never mixes two runs; bad input leaves nothing. Exit 0 if the plan passes every
 check, 1 if it violates one (files still written), 2 on bad input.
@@ -28,7 +29,7 @@ if TYPE_CHECKING:
     from pipescan.planning.plan_config import PlanConfig
     from pipescan.planning.planner import SampleBudget, StreamedPlan
 
-__all__ = ["register"]
+__all__ = ["plan_into", "register"]
 
 #: Violations listed in the summary (all are in report.json).
 SUMMARY_VIOLATIONS = 5
@@ -237,17 +238,8 @@ def _run_id() -> str:
 
 
 def _plan(args: argparse.Namespace) -> int:
-    from pipescan.errors import (
-        InputError,
-        LimitError,
-        ParameterError,
-        SingularityError,
-        UnreachableError,
-    )
-    from pipescan.io import export
-    from pipescan.io.atomic import PendingFile
-    from pipescan.io.config import as_config_error, load_config
-    from pipescan.io.dirlock import DirectoryBusyError
+    from pipescan.errors import InputError
+    from pipescan.io.config import load_config
 
     if not args.out:
         raise InputError("-o '': must name a directory")
@@ -257,8 +249,50 @@ def _plan(args: argparse.Namespace) -> int:
     if gif is not None:
         _check_animation_path(gif, out)
     config = load_config(args.config)
-    _check_replaceable(out)
     update, close = _progress_bar()
+    try:
+        code, streamed, written = plan_into(config, out, plots=not args.no_plots,
+                                            binary=args.binary, animate=gif,
+                                            progress=update)  # fmt: skip
+    finally:
+        close()
+    print(_summary(streamed, written))
+    return code
+
+
+def plan_into(
+    config: PlanConfig,
+    out: Path,
+    *,
+    plots: bool = True,
+    binary: bool = False,
+    animate: Path | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> tuple[int, StreamedPlan, list[Path]]:
+    """Plan ``config`` into the directory ``out`` as ``pipescan plan`` does (``pipescan batch``
+    plans each row with it).
+
+    Returns the exit code (0 pass, 1 fail), the plan and the files written; bad input raises
+    :class:`~pipescan.errors.InputError` (exit 2) and leaves ``out`` as it was.
+    """
+    from pipescan.errors import (
+        InputError,
+        LimitError,
+        ParameterError,
+        SingularityError,
+        UnreachableError,
+    )
+    from pipescan.io import export
+    from pipescan.io.atomic import PendingFile
+    from pipescan.io.config import as_config_error
+    from pipescan.io.dirlock import DirectoryBusyError
+
+    _check_output_dir(out)
+    gif = animate
+    if gif is not None:
+        _check_animation_path(gif, out)
+    _check_replaceable(out)
+    args = argparse.Namespace(no_plots=not plots, binary=binary)
     where = [f"-o {_shown(out)}"]
     written: list[Path] = []
     outside = gif is not None and gif.parent.resolve() != out.resolve()
@@ -266,8 +300,8 @@ def _plan(args: argparse.Namespace) -> int:
         with contextlib.ExitStack() as stack:
             pending = stack.enter_context(PendingFile(gif)) if outside and gif else None
             with export.staged_directory(out) as stage:
-                streamed = _write_plan(args, config, stage, out, gif, pending, update, written,
-                                       where)  # fmt: skip
+                streamed = _write_plan(args, config, stage, out, gif, pending,
+                                       progress or _no_progress, written, where)  # fmt: skip
             if pending is not None:  # right after the plan it belongs to
                 pending.commit()
     except DirectoryBusyError as exc:
@@ -277,10 +311,11 @@ def _plan(args: argparse.Namespace) -> int:
     except OSError as exc:
         reason = exc.strerror or exc
         raise InputError(f"{where[-1]}: cannot write the plan there: {reason}") from None
-    finally:
-        close()
-    print(_summary(streamed, written))
-    return 0 if streamed.report.ok else 1
+    return (0 if streamed.report.ok else 1), streamed, written
+
+
+def _no_progress(done: int, total: int) -> None:
+    """No progress bar."""
 
 
 #: Fewest bytes a sample takes in the files (a CSV row of 30 numbers, an HDF5 row of 30).
@@ -366,6 +401,9 @@ def _write_plan(
         from pipescan.plotting.plan import write_plan_figures
 
         written.extend(out / p.name for p in write_plan_figures(plan, stage))
+        from pipescan.plotting.page import PAGE_NAME, write_plan_page
+
+        written.append(out / write_plan_page(plan, stage / PAGE_NAME).name)
     if gif is not None:
         from pipescan.plotting.animation import write_animation
 
