@@ -125,9 +125,12 @@ def test_dask_cluster_gives_the_same_results_and_files(first_run, weld_list, tmp
             continue
         assert ({p.name for p in (out / row["id"]).iterdir()}
                 == {p.name for p in (local_out / row["id"]).iterdir()})  # fmt: skip
-        a = (out / row["id"] / "report.json").read_text(encoding="utf-8")
-        b = (local_out / row["id"] / "report.json").read_text(encoding="utf-8")
-        assert a.replace(str(out), "") == b.replace(str(local_out), "")
+        a = json.loads((out / row["id"] / "report.json").read_text(encoding="utf-8")
+                       .replace(str(out), ""))  # fmt: skip
+        b = json.loads((local_out / row["id"] / "report.json").read_text(encoding="utf-8")
+                       .replace(str(local_out), ""))  # fmt: skip
+        assert a.pop("run_id") != b.pop("run_id")  # each run has its own id, and only that differs
+        assert a == b
         assert (out / row["id"] / "trajectory.csv").read_bytes() == (
             local_out / row["id"] / "trajectory.csv").read_bytes()  # fmt: skip
 

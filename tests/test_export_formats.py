@@ -274,9 +274,9 @@ def test_nde_v_is_signed_so_that_u_cross_v_points_into_the_part(plans, tmp_path)
     assert sorted(signs.values()) == [-1.0, 1.0]  # the two sides of the weld: opposite signs
 
 
-def test_nde_triggers_of_oblique_sweeps_are_surface_orthogonal(plans, tmp_path):
-    """On the branch weld's oblique sweeps NDE u, |v| are the nearest-weld coordinates, which
-    differ from the plan's (u at the foot, v along the sweep)."""
+def test_nde_triggers_on_the_tee_are_the_distances_from_the_weld(plans, tmp_path):
+    """On the branch weld NDE |v| is the distance to the nearest weld point; on the plan's
+    normal sweeps (the default geometry) it is also the plan's v, the distance along the sweep."""
     from pipescan.geometry.welds import Side
     from pipescan.io.plan_dir import read_plan_dir
 
@@ -295,7 +295,7 @@ def test_nde_triggers_of_oblique_sweeps_are_surface_orthogonal(plans, tmp_path):
     assert np.all(np.abs(trig["v"].to_numpy()) >= chord - 1e-6)  # a surface path >= the chord
     assert np.all(np.abs(trig["v"].to_numpy()) <= chord * 1.02 + 1e-6)
     v_plan = np.interp(trig["t"].to_numpy(), t, samples["v"].fill_null(np.nan).to_numpy())
-    assert np.nanmax(np.abs(np.abs(trig["v"].to_numpy()) - v_plan)) > 1e-4  # they differ
+    assert np.nanmax(np.abs(np.abs(trig["v"].to_numpy()) - v_plan)) < 1e-6
     assert Side.RUN in weld.sides
 
 
