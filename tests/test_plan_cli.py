@@ -69,8 +69,10 @@ def test_plan_that_breaks_a_limit_exits_1_with_violations_and_files(tmp_path, ca
         assert v["check"] == "tilt" and v["value"] > v["limit"] == 20.0
     assert (out / "trajectory.csv").exists()
     assert "FAIL" in captured.out
-    assert report["violations"][0]["message"] in captured.out
-    assert f"{len(report['violations'])} violation" in captured.out
+    (cause,) = report["causes"]  # every tilt violation has the one cause
+    assert cause["kind"] == "tilt" and cause["count"] == len(report["violations"])
+    assert cause["hint"] in captured.out and "checks.tilt_limit_deg" in cause["hint"]
+    assert f"{len(report['violations'])} violations from 1 cause" in captured.out
 
 
 def test_default_plan_help_lists_flags(capsys):

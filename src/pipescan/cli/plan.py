@@ -24,13 +24,14 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    from pipescan.planning.checks import Report
     from pipescan.planning.plan_config import PlanConfig
     from pipescan.planning.planner import SampleBudget, StreamedPlan
 
 __all__ = ["register"]
 
-#: Violations listed in the summary (all are in report.json).
-SUMMARY_VIOLATIONS = 5
+#: Causes listed in the summary (all are in report.json, with every violation).
+SUMMARY_CAUSES = 6
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -328,6 +329,19 @@ def _coverage_lines(streamed: StreamedPlan) -> list[str]:
     return lines
 
 
+def _cause_lines(rep: Report) -> list[str]:
+    """The summary's FAIL line and one line per cause (worst first), at most
+    :data:`SUMMARY_CAUSES`."""
+    n_v, n_c = len(rep.violations), len(rep.causes)
+    lines = [f"  result    FAIL: {n_v} violation{'s' * (n_v != 1)} from {n_c} "
+             f"cause{'s' * (n_c != 1)}"]  # fmt: skip
+    for c in rep.causes[:SUMMARY_CAUSES]:
+        lines.append(f"    - {c.kind} ({c.count}x {c.check}): {c.hint}")
+    if n_c > SUMMARY_CAUSES:
+        lines.append(f"    ... {n_c - SUMMARY_CAUSES} more causes in report.json")
+    return lines
+
+
 def _summary(streamed: StreamedPlan, written: list[Path]) -> str:
     """A short human summary of a plan."""
     rep = streamed.report
@@ -364,10 +378,6 @@ def _summary(streamed: StreamedPlan, written: list[Path]) -> str:
     if rep.ok:
         lines.append("  result    PASS: every check holds")
     else:
-        lines.append(f"  result    FAIL: {len(rep.violations)} violation(s)")
-        for v in rep.violations[:SUMMARY_VIOLATIONS]:
-            lines.append(f"    - {v.message}")
-        if len(rep.violations) > SUMMARY_VIOLATIONS:
-            lines.append(f"    ... {len(rep.violations) - SUMMARY_VIOLATIONS} more in report.json")
+        lines.extend(_cause_lines(rep))
     lines.append("  wrote     " + ", ".join(str(p) for p in written))
     return "\n".join(lines)

@@ -170,7 +170,8 @@ def _run(
     manipulator = config.manipulator
     scan = resolve_scan(config.weld, config.scan, config.part, config.probe, config.checks)
     paths = build_passes(config.weld, scan)
-    checks = PlanChecks(manipulator, config.checks, config.motion.sample_time, config.weld)
+    checks = PlanChecks(manipulator, config.checks, config.motion.sample_time, config.weld,
+                        config.motion)  # fmt: skip
     motions: list[MotionKind] = []
     try:
         coverage = measure(manipulator, paths, config.part, config.probe)

@@ -1,7 +1,7 @@
 """A plan's report in the file's words: messages naming file keys, ``"auto"`` values resolved.
 
 The planner names parameters as ``Owner.parameter`` (``ScanSpec.spacing``) in the hints of its
-violations, and knows the scan's ``"auto"`` values only as the numbers it chose. Before a report
+violations and causes, and knows the scan's ``"auto"`` values only as the numbers it chose. Before a report
 is printed or written, :func:`report_for_file` turns every such name into its file key
 (``scan.spacing``) and puts the chosen numbers into the report's copy of the ``scan`` table.
 """
@@ -19,7 +19,8 @@ __all__ = ["report_for_file"]
 
 
 def report_for_file(report: Report, scan: ScanSpec) -> Report:
-    """``report`` with file keys in its messages and the resolved ``scan`` values in its inputs.
+    """``report`` with file keys in its messages and hints and the resolved ``scan`` values in
+    its inputs.
 
     Parameters
     ----------
@@ -30,6 +31,7 @@ def report_for_file(report: Report, scan: ScanSpec) -> Report:
     """
     violations = tuple(dataclasses.replace(v, message=keys_in(v.message))
                        for v in report.violations)  # fmt: skip
+    causes = tuple(dataclasses.replace(c, hint=keys_in(c.hint)) for c in report.causes)
     inputs = dict(report.inputs)
     table = inputs.get("scan")
     if isinstance(table, dict):
@@ -38,4 +40,4 @@ def report_for_file(report: Report, scan: ScanSpec) -> Report:
             if key.owner is ScanSpec and table.get(key.name) == AUTO:
                 table[key.name] = getattr(scan, key.parameter)
         inputs["scan"] = table
-    return dataclasses.replace(report, violations=violations, inputs=inputs)
+    return dataclasses.replace(report, violations=violations, causes=causes, inputs=inputs)

@@ -16,6 +16,9 @@ The checks, each measured on every sample of the trajectory's global time grid, 
 * ``spacing``: the worst sweep-spacing error ``e_abs`` at most ``max_spacing_error``
   (meandering scans).
 
+The violations are grouped into causes (:mod:`pipescan.planning.checks.causes`), each with a
+hint that names what to change and by how much.
+
 A limit counts as broken when the value passes it by more than a relative ``1e-9`` (the
 jerk-limited joint moves run exactly at their limits). One violation is reported per (check,
 joint, segment), at the segment's worst sample.
@@ -23,11 +26,13 @@ joint, segment), at the segment's worst sample.
 
 from __future__ import annotations
 
+from pipescan.planning.checks.causes import CAUSE_KINDS, CauseContext, cause_kind, causes_of
 from pipescan.planning.checks.clearance import CLEARANCE_TOL, ClearanceCheck, Part
 from pipescan.planning.checks.joints import JointJerkCheck, JointPositionCheck, JointRateCheck
 from pipescan.planning.checks.margins import SingularityCheck
 from pipescan.planning.checks.report import (
     REPORT_SCHEMA,
+    Cause,
     Jsonable,
     JSONValue,
     Report,
@@ -42,8 +47,11 @@ from pipescan.planning.checks.worst import LIMIT_RTOL, Check, WorstPerSegment
 
 __all__ = [
     "REPORT_SCHEMA",
+    "CAUSE_KINDS",
     "LIMIT_RTOL",
     "CLEARANCE_TOL",
+    "Cause",
+    "CauseContext",
     "Check",
     "ClearanceCheck",
     "JointJerkCheck",
@@ -59,6 +67,8 @@ __all__ = [
     "TiltCheck",
     "Violation",
     "WorstPerSegment",
+    "cause_kind",
+    "causes_of",
     "check_trajectory",
     "jsonable",
     "spacing_violation",

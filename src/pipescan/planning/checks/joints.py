@@ -22,9 +22,19 @@ __all__ = ["JointPositionCheck", "JointRateCheck", "JointJerkCheck", "joint_rate
 
 
 class JointPositionCheck(Check):
-    """``position_min <= q <= position_max`` per joint (check ``joint_position``)."""
+    """``position_min <= q <= position_max`` per joint (check ``joint_position``).
+
+    Attributes
+    ----------
+    worst_scan_pose : dict
+        ``(joint index, over)`` -> the configuration ``q``, shape (4,), of the scan sample (a
+        Cartesian segment's) that passes that joint's max (``over``) or min the farthest: what
+        the causes of an out-of-reach weld are worked out from.
+    """
 
     def __init__(self, limits: JointLimits) -> None:
+        self.worst_scan_pose: dict[tuple[int, bool], NDArray[np.float64]] = {}
+        self._scan_excess: dict[tuple[int, bool], float] = {}
         self.qmin = np.asarray(limits.position_min, dtype=float)
         self.qmax = np.asarray(limits.position_max, dtype=float)
         self._over = [WorstPerSegment("joint_position", float(self.qmax[j]), j_name, j_name)
@@ -33,12 +43,27 @@ class JointPositionCheck(Check):
                        for j, j_name in enumerate(JOINT_NAMES)]  # fmt: skip
 
     def update(self, block: SampleBlock, motions: Sequence[MotionKind]) -> None:
+        cartesian = np.array([m is MotionKind.CARTESIAN for m in motions], dtype=bool)
+        scan = cartesian[block.segment] if len(block) else np.zeros(0, dtype=bool)
         for j in range(len(JOINT_NAMES)):
             q = block.q[:, j]
             slack_hi = LIMIT_RTOL * max(abs(self.qmax[j]), 1.0)
             slack_lo = LIMIT_RTOL * max(abs(self.qmin[j]), 1.0)
-            self._over[j].update(block, q - self.qmax[j] - slack_hi, q)
-            self._under[j].update(block, self.qmin[j] - q - slack_lo, q)
+            over, under = q - self.qmax[j] - slack_hi, self.qmin[j] - q - slack_lo
+            self._over[j].update(block, over, q)
+            self._under[j].update(block, under, q)
+            for key, excess in (((j, True), over), ((j, False), under)):
+                self._keep_scan_pose(key, np.where(scan, excess, -np.inf), block.q)
+
+    def _keep_scan_pose(
+        self, key: tuple[int, bool], excess: NDArray[np.float64], q: NDArray[np.float64]
+    ) -> None:
+        if not excess.size:
+            return
+        k = int(np.argmax(excess))
+        if excess[k] > max(0.0, self._scan_excess.get(key, 0.0)):
+            self._scan_excess[key] = float(excess[k])
+            self.worst_scan_pose[key] = np.array(q[k], dtype=float)
 
     def violations(self) -> list[Violation]:
         out: list[Violation] = []

@@ -11,8 +11,8 @@ from typing import TypeAlias, cast
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["REPORT_SCHEMA", "JSONValue", "Jsonable", "SpacingSummary", "Violation", "Report",
-           "jsonable"]  # fmt: skip
+__all__ = ["REPORT_SCHEMA", "JSONValue", "Jsonable", "SpacingSummary", "Violation", "Cause",
+           "Report", "jsonable"]  # fmt: skip
 
 REPORT_SCHEMA = "pipescan.report/1"
 
@@ -121,6 +121,47 @@ class Violation:
 
 
 @dataclass(frozen=True)
+class Cause:
+    """Violations that share one reason, with what to change (:mod:`.causes` groups them).
+
+    Attributes
+    ----------
+    kind : str
+        ``out_of_reach``, ``joint_limit``, ``joint_rate``, ``singularity``, ``tilt``,
+        ``clearance``, ``coverage`` or ``skew``.
+    count : int
+        How many violations it groups.
+    worst, limit : float
+        The value of its worst violation and the limit that one breaks (the check's unit).
+    first_t_s : float or None
+        The earliest time of its violations [s] (None for whole-plan checks).
+    hint : str
+        One line: what is wrong, then what to change and by how much.
+    check : str
+        The violations' check (``joint_position``, ``overlap``, ...).
+    joint : str or None
+        Their joint, for the joint checks.
+    unit : str
+        The unit of ``worst`` and ``limit`` (``m``, ``rad``, ``rad/s``, ``deg``, ``1``).
+    """
+
+    kind: str
+    count: int
+    worst: float
+    limit: float
+    first_t_s: float | None
+    hint: str
+    check: str = ""
+    joint: str | None = None
+    unit: str = ""
+
+    def to_dict(self) -> JSONValue:
+        """JSON-ready dict (``kind, count, worst, limit, first_t_s, hint, check, joint,
+        unit``)."""
+        return jsonable({f.name: getattr(self, f.name) for f in fields(self)})
+
+
+@dataclass(frozen=True)
 class Report:
     """Everything measured on a plan, and the inputs as used.
 
@@ -147,15 +188,17 @@ class Report:
     inputs: Mapping[str, Jsonable] = field(default_factory=dict)
     min_transit_clearance_m: float | None = None
     coverage: Mapping[str, Jsonable] | None = None
+    causes: tuple[Cause, ...] = ()
 
     def to_dict(self) -> dict[str, JSONValue]:
-        """JSON-ready dict: ``schema``, the measurements, ``violations`` and the inputs."""
+        """JSON-ready dict: ``schema``, the measurements, ``violations``, ``causes`` and the
+        inputs."""
         out: dict[str, Jsonable] = {"schema": REPORT_SCHEMA}
         for f in fields(self):
             if f.name == "inputs":
                 continue
             value = getattr(self, f.name)
-            if f.name == "violations":
+            if f.name in ("violations", "causes"):
                 value = [v.to_dict() for v in value]
             out[f.name] = value
         out.update(self.inputs)

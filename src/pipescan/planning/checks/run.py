@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 from pipescan.kinematics.manipulator import Manipulator
+from pipescan.planning.checks.causes import CauseContext, causes_of
 from pipescan.planning.checks.clearance import ClearanceCheck, Part
 from pipescan.planning.checks.coverage import coverage_violations
 from pipescan.planning.checks.joints import JointPositionCheck, joint_rate_checks
@@ -16,6 +17,7 @@ from pipescan.planning.checks.worst import Check
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.coverage.result import Coverage
 from pipescan.planning.coverage.summary import coverage_summary
+from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.samples import MotionKind, SampleBlock
 from pipescan.planning.trajectory import Trajectory
 
@@ -36,6 +38,8 @@ class PlanChecks:
     part : Part, optional
         The weld's pipes as solids: the probe point must stay outside them during the
         joint-space moves (check ``clearance``); without it that check is skipped.
+    motion : MotionSpec, optional
+        The path limits, for the numbers in the joint-rate causes' hints.
     """
 
     def __init__(
@@ -44,8 +48,12 @@ class PlanChecks:
         checks: ChecksSpec,
         sample_time: float,
         part: Part | None = None,
+        motion: MotionSpec | None = None,
     ) -> None:
         self.spec = checks
+        self.limits = manipulator.limits
+        self.motion = motion
+        self.motions: tuple[MotionKind, ...] = ()
         self.position = JointPositionCheck(manipulator.limits)
         self.velocity, self.acceleration, self.jerk = joint_rate_checks(manipulator.limits,
                                                                         sample_time)  # fmt: skip
@@ -66,6 +74,7 @@ class PlanChecks:
         for check in self.all:
             check.update(block, motions)
         self.samples += len(block)
+        self.motions = tuple(motions)
 
     def report(
         self,
@@ -85,6 +94,10 @@ class PlanChecks:
         if coverage is not None:
             violations += coverage_violations(coverage, self.spec)
         violations.sort(key=lambda v: (v.t if v.t is not None else -1.0, v.check))
+        context = CauseContext(
+            self.limits, self.motions, self.motion, self.position.worst_scan_pose,
+            None if spacing is None else spacing.d_m,
+        )  # fmt: skip
         sing, tilt = self.singularity, self.tilt
         return Report(
             ok=not violations,
@@ -108,6 +121,7 @@ class PlanChecks:
             min_transit_clearance_m=None if self.clearance is None
             else self.clearance.min_clearance_m,
             coverage=None if coverage is None else coverage_summary(coverage),
+            causes=causes_of(violations, context),
         )  # fmt: skip
 
 
@@ -121,6 +135,7 @@ def check_trajectory(
     inputs: Mapping[str, Jsonable] | None = None,
     part: Part | None = None,
     coverage: Coverage | None = None,
+    motion: MotionSpec | None = None,
 ) -> Report:
     """Measure an in-memory trajectory against the joint limits and the checks' thresholds.
 
@@ -143,12 +158,14 @@ def check_trajectory(
     coverage : Coverage, optional
         The scan's coverage (:func:`pipescan.planning.coverage.evaluate.measure`), for the
         coverage checks and the report's ``coverage``; without it both are left out.
+    motion : MotionSpec, optional
+        The path limits, for the numbers in the joint-rate causes' hints.
 
     Returns
     -------
     Report
     """
-    run = PlanChecks(manipulator, checks, trajectory.sample_time, part)
+    run = PlanChecks(manipulator, checks, trajectory.sample_time, part, motion)
     for block in trajectory.blocks():
         run.update(block, trajectory.motions)
     return run.report(duration=trajectory.duration, segments=trajectory.segments,
