@@ -1,9 +1,10 @@
 """A plan's report in the file's words: messages naming file keys, ``"auto"`` values resolved.
 
 The planner names parameters as ``Owner.parameter`` (``ScanSpec.spacing``) in the hints of its
-violations and causes, and knows the scan's ``"auto"`` values only as the numbers it chose. Before a report
-is printed or written, :func:`report_for_file` turns every such name into its file key
-(``scan.spacing``) and puts the chosen numbers into the report's copy of the ``scan`` table.
+violations and causes, and knows the scan's ``"auto"`` values only as the numbers it chose.
+Before a report is printed or written, :func:`report_for_file` turns every such name into its
+file key (``scan.spacing``) and puts the chosen numbers into the report's copy of the
+``scan`` table.
 """
 
 from __future__ import annotations

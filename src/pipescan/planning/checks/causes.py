@@ -342,10 +342,12 @@ def _coverage(v: Violation, ctx: CauseContext) -> str:
 
 
 def _skew(v: Violation, ctx: CauseContext) -> str:
-    return (f"the beam heads {v.value:.1f} deg off the way across the weld, "
-            f"ChecksSpec.max_skew_error_deg = {v.limit:.3g} deg: ProbeSpec.skew_deg = \"auto\" "
-            "(the best mount per side), or raise ChecksSpec.max_skew_error_deg to "
-            f"{math.ceil(v.value)} (the arm cannot turn the probe about the surface normal)")
+    return (
+        f"the beam heads {v.value:.1f} deg off the way across the weld, "
+        f'ChecksSpec.max_skew_error_deg = {v.limit:.3g} deg: ProbeSpec.skew_deg = "auto" '
+        "(the best mount per side), or raise ChecksSpec.max_skew_error_deg to "
+        f"{math.ceil(v.value)} (the arm cannot turn the probe about the surface normal)"
+    )
 
 
 _HINTS: dict[str, Callable[[Violation, CauseContext], str]] = {
