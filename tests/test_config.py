@@ -277,7 +277,7 @@ DICT_CATALOGUE = [
     ("unknown scan key lists every scan key", _cfg(scan={"L": 1}),
      r"^scan\.L: unknown key \(valid: pattern, side, sides, offset, sweep_length, spacing, "
      r"overlap, resolution, start_angle, span, spacing_mode, standoff, arc_length_method, "
-     r"sweep_geometry\)$"),
+     r"sweep_geometry, overlap_past_start\)$"),
     ("unknown checks key", _cfg(checks={"min_d2": 1}),
      r"^checks\.min_d2: unknown key \(valid: min_d3, min_rho, tilt_limit_deg, "
      r"max_spacing_error, min_overlap, min_volume_coverage, max_skew_error_deg\)$"),

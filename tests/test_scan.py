@@ -46,6 +46,25 @@ def spline_tol(weld, side) -> float:
     return 1e-6 if isinstance(weld, BranchWeld) and side is Side.RUN else 1e-9
 
 
+def check_past_start(path: ScanPath) -> None:
+    """On a full turn of a closed weld the feet go on past the first: the first feet again, one
+    period on, then the end, ``overlap_past_start`` of arc (an independent quadrature) past
+    the first foot; elsewhere no foot repeats."""
+    weld, feet = path.weld, np.asarray(path.feet)
+    n_turn = 0 if path.spacing is None else path.spacing.count
+    full = path.spacing is not None and path.spacing.full_turn
+    if not (full and path.spec.overlap_past_start > 0.0):
+        assert feet.size == n_turn
+        return
+    again = feet[n_turn:-1] - 2 * np.pi
+    assert again.size >= 1 and np.allclose(again, feet[: again.size], rtol=0, atol=1e-12)
+    past = weld_length(weld, feet[0], feet[-1]) - weld_length(weld, feet[0], feet[0] + 2 * np.pi)
+    assert past == pytest.approx(path.spec.overlap_past_start, abs=1e-9)
+    assert weld_length(weld, feet[0], feet[-2]) - weld_length(
+        weld, feet[0], feet[0] + 2 * np.pi
+    ) < path.spec.overlap_past_start - 1e-9  # the one before the end is short of it
+
+
 def check_path(path: ScanPath, n_checked: int = 12) -> None:
     """The properties every scan path must have, measured independently."""
     weld, spec, side = path.weld, path.spec, path.side
@@ -93,9 +112,10 @@ def check_path(path: ScanPath, n_checked: int = 12) -> None:
         d = path.spacing.d
         if spec.spacing_mode is SpacingMode.FIXED:
             assert d == spec.spacing
-        for k in range(len(path.feet) - 1):
+        for k in range(path.spacing.count - 1):  # the feet of the turn (or span)
             gap = weld_length(weld, path.feet[k], path.feet[k + 1])
             assert abs(gap - d) <= 1e-9
+    check_past_start(path)
     picks = np.unique(np.linspace(0, len(sweeps) - 1, n_checked).astype(int))
     for k in picks:
         seg = sweeps[k]
@@ -142,10 +162,11 @@ def test_every_weld_side_and_pattern(case, pattern):
 
 def test_default_branch_meander_on_the_run_pipe():
     weld = BranchWeld()
-    path = build_scan(weld, _spec())
+    path = build_scan(weld, _spec(overlap_past_start=0.0))
     assert path.side is Side.RUN
     check_path(path, n_checked=10)
-    # A full turn with FIXED spacing: the feet stop short of the first one; the last gap
+    # A full turn with FIXED spacing and no overlap past the start: the feet stop short of the
+    # first one; the last gap
     # (not scanned) is the shorter closing gap.
     perimeter = weld_length(weld, 0.0, 2 * np.pi)
     n = math.ceil(perimeter / 0.03)
@@ -158,7 +179,8 @@ def test_default_branch_meander_on_the_run_pipe():
 
 def test_even_spacing_divides_the_turn():
     weld = BranchWeld()
-    path = build_scan(weld, _spec(spacing_mode=SpacingMode.EVEN, spacing=0.07, side=Side.BRANCH))
+    path = build_scan(weld, _spec(spacing_mode=SpacingMode.EVEN, spacing=0.07, side=Side.BRANCH,
+                                  overlap_past_start=0.0))
     perimeter = weld_length(weld, 0.0, 2 * np.pi)
     n = math.ceil(perimeter / 0.07)
     assert path.feet.size == n  # the closing foot (= the first) is not swept twice
@@ -195,7 +217,8 @@ def test_partial_span_from_a_start_angle(weld, start, span, pattern):
 
 def test_simple_full_turn_is_exactly_one_turn():
     weld = BranchWeld()
-    path = build_scan(weld, _spec(pattern=Pattern.SIMPLE, start_angle=0.3, offset=0.02))
+    path = build_scan(weld, _spec(pattern=Pattern.SIMPLE, start_angle=0.3, offset=0.02,
+                                  overlap_past_start=0.0))
     assert np.allclose(path.start_point, path.end_point, atol=1e-9)
     a, b = path.segments[0].curve.interval
     assert b - a == pytest.approx(2 * np.pi, abs=1e-15)
@@ -212,8 +235,8 @@ def test_start_point_is_the_foot_at_the_start_angle():
 @pytest.mark.parametrize("method", [ArcLengthMethod.TAYLOR, ArcLengthMethod.EQUIDISTANT])
 def test_approximate_methods(method):
     weld = BranchWeld()
-    exact = build_scan(weld, _spec(side=Side.BRANCH))
-    approx = build_scan(weld, _spec(side=Side.BRANCH, method=method))
+    exact = build_scan(weld, _spec(side=Side.BRANCH, overlap_past_start=0.0))
+    approx = build_scan(weld, _spec(side=Side.BRANCH, method=method, overlap_past_start=0.0))
     check_path(approx, n_checked=4)
     n = min(exact.feet.size, approx.feet.size)
     assert np.max(np.abs(exact.feet[:n] - approx.feet[:n])) > 1e-7

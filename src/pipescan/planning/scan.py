@@ -8,10 +8,14 @@
   offset curve at ``v = c + L`` (after an outward sweep) or ``v = c`` (after a return sweep), so
   the path is continuous: out, index, back, index, out, ...
 
-On a full turn of a closed weld the feet do not repeat the first one: with ``FIXED`` spacing
-the last gap (the shorter closing gap) is not indexed across and the scan ends at the last
-foot; with ``EVEN`` spacing every gap is ``d'`` and the scan likewise ends at the last foot,
-one gap short of the first.
+On a full turn of a closed weld the scan goes on past its start by
+``ScanSpec.overlap_past_start`` (arc length along the weld): after the last foot of the turn it
+indexes across the closing gap (``FIXED``: the shorter last gap; ``EVEN``: ``d'``) to the first
+foot again, one period on, sweeps the first feet again, and ends at the foot that lies that
+arc length past the first (``u = P + overlap_past_start``, ``P`` the weld's length), so the
+first stretch is scanned twice. With ``overlap_past_start = 0`` the feet do not repeat the
+first one: the scan ends at the last foot, the closing gap not indexed across. The simple
+pattern's line likewise runs on past its start by that arc length.
 
 Each :class:`~pipescan.planning.segments.PathSegment` carries its exact ``length``, its
 ``surface`` and its weld ``coordinates``: for a sweep ``u`` is the arc length along the weld
@@ -199,10 +203,41 @@ def _resolve(weld: Weld, spec: ScanSpec) -> tuple[Side, float, float, bool]:
     return side, float(start), float(span), bool(full_turn)
 
 
-def _simple(weld: Weld, spec: ScanSpec, side: Side, start: float, span: float) -> ScanPath:
+#: A foot of the first turn this close [m] to the end of the overlap past the start is its end.
+_SNAP = 1e-6
+
+
+def _overlap_end(weld: Weld, start: float, overlap: float) -> float:
+    """The weld parameter ``overlap`` m of arc past ``start``, one turn on; ParameterError on
+    ``ScanSpec.overlap_past_start`` unless the overlap is shorter than one turn."""
+    period = 2.0 * math.pi
+    total = float(weld.weld_arc_length(start, np.array(start + period)))
+    if overlap >= total:
+        rule = f"must be shorter than one turn of the weld ({total:.6g} m)"
+        raise ParameterError("ScanSpec", "overlap_past_start", overlap, rule)
+    step = float(np.asarray(weld.centreline.parameter_increment(start, np.array(overlap))))
+    return start + period + step
+
+
+def _past_start(weld: Weld, feet: NDArray[np.float64], overlap: float) -> NDArray[np.float64]:
+    """The feet of a full turn, then those less than ``overlap`` m of arc past the first again
+    (one period on), then the foot ``overlap`` m past the first."""
+    first = float(feet[0])
+    end = _overlap_end(weld, first, overlap)
+    u = np.asarray(weld.weld_arc_length(first, feet), dtype=float)
+    again = feet[u < overlap - _SNAP] + 2.0 * math.pi
+    return np.concatenate([feet, again, [end]])
+
+
+def _simple(
+    weld: Weld, spec: ScanSpec, side: Side, start: float, span: float, full_turn: bool
+) -> ScanPath:
     c = float(spec.offset)
     weld.check_extent(side, c, start, start + span, "offset")
-    curve = weld.offset_curve(side, c, start, start + span)
+    end = start + span
+    if full_turn and spec.overlap_past_start > 0.0:
+        end = _overlap_end(weld, start, float(spec.overlap_past_start))
+    curve = weld.offset_curve(side, c, start, end)
     segment = PathSegment(
         kind=SegmentKind.PATH,
         curve=curve,
@@ -259,6 +294,8 @@ def _meander(
         period = 2.0 * math.pi
         keep = feet < feet[0] + period - 1e-9
         feet = feet[keep]
+    if weld.closed and full_turn and spec.overlap_past_start > 0.0:
+        feet = _past_start(weld, feet, float(spec.overlap_past_start))
     # Approximate methods may step a hair past an open weld's end; keep the feet on the weld.
     if not weld.closed:
         a, b = weld.centreline.interval
@@ -323,8 +360,9 @@ def build_scan(weld: Weld, spec: ScanSpec) -> ScanPath:
         (``side``), a start off the seam (``start_angle``), a span beyond one turn or the seam
         (``span``), an offset or sweep leaving the part -- past the side of the run pipe, past
         the elbow's end, past half the circumference of a longitudinal weld (``offset``,
-        ``sweep_length``) --, or a spacing the arc-length layer refuses (``spacing``,
-        ``resolution``).
+        ``sweep_length``) --, a spacing the arc-length layer refuses (``spacing``,
+        ``resolution``), or an overlap past the start of a full turn as long as the turn
+        (``overlap_past_start``).
 
     References
     ----------
@@ -332,7 +370,7 @@ def build_scan(weld: Weld, spec: ScanSpec) -> ScanPath:
     """
     side, start, span, full_turn = _resolve(weld, spec)
     if spec.pattern is Pattern.SIMPLE:
-        return _simple(weld, spec, side, start, span)
+        return _simple(weld, spec, side, start, span, full_turn)
     return _meander(weld, spec, side, start, span, full_turn)
 
 

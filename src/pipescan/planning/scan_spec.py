@@ -77,6 +77,11 @@ class ScanSpec:
         ``EXACT`` (default), ``TAYLOR`` or ``EQUIDISTANT``.
     sweep_geometry : SweepGeometry
         ``NORMAL`` (default) or ``PAPER``: the curves the sweeps follow.
+    overlap_past_start : float [m]
+        On a full turn of a closed weld (girth, elbow, branch), how far past the first foot the
+        scan goes on, as arc length along the weld, ``>= 0`` (default 0.025 m, two footprints
+        of a 12.7 mm element): the first stretch is scanned twice so that the tracks at the end
+        overlap those at the start. Ignored on a partial span and on an open weld.
 
     The ``"auto"`` values are resolved by the planner from the part and the probe;
     :func:`~pipescan.planning.scan.build_scan` takes numbers only.
@@ -101,6 +106,7 @@ class ScanSpec:
     spacing_mode: SpacingMode = SpacingMode.FIXED
     method: ArcLengthMethod = ArcLengthMethod.EXACT
     sweep_geometry: SweepGeometry = SweepGeometry.NORMAL
+    overlap_past_start: float = 0.025
 
     def __post_init__(self) -> None:
         set_choice(self, "pattern", Pattern)
@@ -115,6 +121,7 @@ class ScanSpec:
         _set_number_or_auto(self, "sweep_length", gt=0.0, unit="m")
         d = _set_number_or_auto(self, "spacing", gt=0.0, unit="m")
         set_number(self, "overlap", ge=0.0, lt=1.0)
+        set_number(self, "overlap_past_start", ge=0.0, unit="m")
         n = set_number(self, "resolution", gt=0.0, unit="m")
         if method is ArcLengthMethod.TAYLOR and d is not None and n > d:
             raise ParameterError(

@@ -260,6 +260,7 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
             choices=ArcLengthMethod),
         Key("scan", "sweep_geometry", ScanSpec, "sweep_geometry", Shape.CHOICE,
             choices=SweepGeometry),
+        Key("scan", "overlap_past_start", ScanSpec, "overlap_past_start"),
     ),  # fmt: skip
     "motion": (  # MotionSpec.standoff is scan.standoff
         Key("motion", "speed", MotionSpec, "speed"),

@@ -3,8 +3,9 @@
 Per side (``docs/coverage.md``):
 
 - **pitch**: adjacent sweeps compared at equal sweep distance ``v`` (``nv`` levels over the band
-  the sweeps share), as surface chords; on a full turn of a closed weld the last sweep is also
-  compared with the first;
+  the sweeps share), as surface chords; on a full turn of a closed weld that stops short of its
+  start the last sweep is also compared with the first (a scan that goes on past its start
+  crosses it between adjacent sweeps: the last foot of the turn and the first foot again);
 - **band** of each station: the smallest and largest ``v_perp`` (surface distance from the weld
   centreline) of its sweep, from :meth:`~pipescan.geometry.welds.Weld.weld_coordinates`;
 - **volume**: the 2-D beam coverage of the weld + HAZ cross-section with that band
@@ -114,8 +115,12 @@ def side_coverage(
     v_levels = np.linspace(c, c + length, V_LEVELS)
     feet = np.asarray(path.feet, dtype=float)
     pts = sweep_points(weld, side, feet, v_levels, spec.sweep_geometry)
-    # All round a closed weld, the last sweep also meets the first.
-    closed = bool(path.spacing is not None and path.spacing.full_turn and feet.size > 2)
+    # All round a closed weld that stops short of its start, the last sweep also meets the
+    # first; a scan that goes on past its start already has the pair across it (the last foot
+    # of the turn and the first foot again) among its adjacent pairs.
+    past_start = feet.size > 1 and feet[-1] - feet[0] >= 2.0 * np.pi - 1e-9
+    full_turn = path.spacing is not None and path.spacing.full_turn
+    closed = bool(full_turn and feet.size > 2 and not past_start)
     p = pitch_between(pts, closed) if feet.size > 1 else np.zeros((0, v_levels.size))
     _, v_perp, _ = weld.weld_coordinates(side, pts)
     band = np.stack([v_perp.min(axis=1), v_perp.max(axis=1)], axis=-1)
