@@ -292,6 +292,14 @@ def _joint_rate(v: Violation, ctx: CauseContext) -> str:
 
 
 def _singularity(v: Violation, ctx: CauseContext) -> str:
+    if not ctx.cartesian(v.segment):
+        name, j = ("d3", 2) if v.check == "singularity_d3" else ("rho", None)
+        home = (
+            f"a MotionSpec.home[{j}] farther from 0" if j is not None else "another MotionSpec.home"
+        )
+        return (f"|{name}| comes down to {v.value:.3g} m during an approach or retract, the "
+                f"margin is {v.limit:.3g} m: {home}, or lower ChecksSpec.min_{name} to "
+                f"{_down3(v.value)}")  # fmt: skip
     if v.check == "singularity_d3":
         move = _up_cm(v.limit - v.value)
         return (f"|d3| comes down to {v.value:.3g} m, the margin ChecksSpec.min_d3 is "
@@ -357,6 +365,12 @@ _HINTS: dict[str, Callable[[Violation, CauseContext], str]] = {
 }  # fmt: skip
 
 
+def _rate_need(v: Violation) -> float:
+    """How much slower a joint rate needs the scan timed: ``(value / limit)^(1/n)``."""
+    n = _RATE_ORDER.get(v.check, 1)
+    return (v.value / v.limit) ** (1.0 / n) if v.limit > 0 else math.inf
+
+
 def causes_of(violations: Sequence[Violation], context: CauseContext) -> tuple[Cause, ...]:
     """Group violations into causes, worst first (``out_of_reach`` before any other kind).
 
@@ -369,16 +383,21 @@ def causes_of(violations: Sequence[Violation], context: CauseContext) -> tuple[C
     -------
     tuple of Cause
         One per (kind, check, joint, side of the limit), so the ``d3`` over its max and under
-        its min are two causes; the ``overlap`` of every side is one.
+        its min are two causes; the ``overlap`` of every side is one; the joint rates of the
+        scan are one (its worst is the rate that needs the scan timed the slowest, so its hint
+        serves them all), those of the joint-space moves another.
     """
     groups: dict[tuple[str, str, str | None, bool], list[Violation]] = {}
     for v in violations:
         kind = cause_kind(v, context)
-        over = _over(v) if v.check == "joint_position" else True
-        groups.setdefault((kind, v.check, v.joint, over), []).append(v)
+        key = (kind, v.check, v.joint, _over(v) if v.check == "joint_position" else True)
+        if kind == "joint_rate":  # one time scaling serves every joint and rate
+            key = (kind, "", None, context.cartesian(v.segment))
+        groups.setdefault(key, []).append(v)
     out = []
-    for (kind, check, joint, _), group in groups.items():
-        worst = max(group, key=_severity)
+    for (kind, _, _, _), group in groups.items():
+        worst = max(group, key=_rate_need if kind == "joint_rate" else _severity)
+        check, joint = worst.check, worst.joint
         times = [v.t for v in group if v.t is not None]
         hint = _HINTS.get(kind, lambda v, c: v.message)(worst, context)
         cause = Cause(kind=kind, count=len(group), worst=worst.value, limit=worst.limit,

@@ -34,8 +34,8 @@ from pipescan.planning.orientation import orientation_from_normal
 from pipescan.planning.scan import ScanPath
 from pipescan.planning.scan_spec import Pattern
 
-__all__ = ["thickness_of", "sweep_points", "side_coverage", "combined_coverage", "measure",
-           "DEFAULT_SCAN_STEP"]  # fmt: skip
+__all__ = ["thickness_of", "sweep_points", "compares_last_with_first", "side_coverage",
+           "combined_coverage", "measure", "DEFAULT_SCAN_STEP"]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 
@@ -82,6 +82,20 @@ def _mount(probe: ProbeSpec, pose: tuple[FloatArray, ...]) -> float:
     return float(probe.skew_deg)
 
 
+def compares_last_with_first(path: ScanPath) -> bool:
+    """Whether the pitch of a meander also compares its last sweep with its first.
+
+    All round a closed weld that stops short of its start (no overlap past it), the last sweep
+    meets the first across the closing gap. A scan that goes on past its start already has the
+    pair across it among its adjacent pairs (the last foot of the turn and the first foot again,
+    one period on); its last sweeps lie beyond the first, so they are not compared with it.
+    """
+    feet = np.asarray(path.feet, dtype=float)
+    full_turn = path.spacing is not None and path.spacing.full_turn
+    past_start = feet.size > 1 and feet[-1] - feet[0] >= 2.0 * np.pi - 1e-9
+    return bool(full_turn and feet.size > 2 and not past_start)
+
+
 def side_coverage(
     manipulator: Manipulator,
     path: ScanPath,
@@ -115,12 +129,7 @@ def side_coverage(
     v_levels = np.linspace(c, c + length, V_LEVELS)
     feet = np.asarray(path.feet, dtype=float)
     pts = sweep_points(weld, side, feet, v_levels, spec.sweep_geometry)
-    # All round a closed weld that stops short of its start, the last sweep also meets the
-    # first; a scan that goes on past its start already has the pair across it (the last foot
-    # of the turn and the first foot again) among its adjacent pairs.
-    past_start = feet.size > 1 and feet[-1] - feet[0] >= 2.0 * np.pi - 1e-9
-    full_turn = path.spacing is not None and path.spacing.full_turn
-    closed = bool(full_turn and feet.size > 2 and not past_start)
+    closed = compares_last_with_first(path)
     p = pitch_between(pts, closed) if feet.size > 1 else np.zeros((0, v_levels.size))
     _, v_perp, _ = weld.weld_coordinates(side, pts)
     band = np.stack([v_perp.min(axis=1), v_perp.max(axis=1)], axis=-1)

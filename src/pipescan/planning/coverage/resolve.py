@@ -22,7 +22,12 @@ import numpy as np
 from pipescan.geometry.welds import Side, Weld
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.coverage.auto import auto_offset, auto_sweep_length
-from pipescan.planning.coverage.evaluate import V_LEVELS, sweep_points, thickness_of
+from pipescan.planning.coverage.evaluate import (
+    V_LEVELS,
+    compares_last_with_first,
+    sweep_points,
+    thickness_of,
+)
 from pipescan.planning.coverage.part import AUTO, PartSpec, ProbeSpec
 from pipescan.planning.coverage.pitch import pitch as pitch_between
 from pipescan.planning.coverage.volume import volume_coverage
@@ -62,8 +67,7 @@ def max_pitch(path: ScanPath) -> float:
     c, length = float(spec.offset), float(spec.sweep_length)
     v = np.linspace(c, c + length, V_LEVELS)
     pts = sweep_points(path.weld, path.side, feet, v, spec.sweep_geometry)
-    closed = bool(path.spacing is not None and path.spacing.full_turn and feet.size > 2)
-    return float(pitch_between(pts, closed).max())
+    return float(pitch_between(pts, compares_last_with_first(path)).max())
 
 
 def _spacing(weld: Weld, spec: ScanSpec, target: float) -> float:
