@@ -19,21 +19,18 @@ import dataclasses
 import os
 import shutil
 import sys
-from collections import Counter
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from pipescan.cli.summary import summary
+
 if TYPE_CHECKING:
     from pipescan.io.atomic import PendingFile
-    from pipescan.planning.checks import Report
     from pipescan.planning.plan_config import PlanConfig
     from pipescan.planning.planner import SampleBudget, StreamedPlan
 
 __all__ = ["plan_into", "register"]
-
-#: Causes listed in the summary (all are in report.json, with every violation).
-SUMMARY_CAUSES = 6
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -257,7 +254,7 @@ def _plan(args: argparse.Namespace) -> int:
                                             progress=update)  # fmt: skip
     finally:
         close()
-    print(_summary(streamed, written))
+    print(summary(streamed, written))
     return code
 
 
@@ -420,91 +417,3 @@ def _stamp_h5(path: Path, run_id: str) -> None:
 
     with h5py.File(path, "r+") as f:
         f.attrs["run_id"] = run_id
-
-
-def _sides_text(streamed: StreamedPlan) -> str:
-    """``run side``, or ``run and branch sides`` for a plan over several sides."""
-    words = [path.side.value for path in streamed.paths]
-    if len(words) == 1:
-        return f"{words[0]} side"
-    return f"{', '.join(words[:-1])} and {words[-1]} sides"
-
-
-def _coverage_lines(streamed: StreamedPlan) -> list[str]:
-    """The summary's coverage lines: per side the pitch, volume and skew, then combined."""
-    cov = streamed.coverage
-    if cov is None:
-        return []
-    checks = streamed.config.checks
-    lines = []
-    for side in cov.sides:
-        worst = side.max_pitch
-        pitch = "" if worst is None else (
-            f"max pitch {1e3 * worst[0]:.2f} mm (overlap {side.min_overlap:.3f}, at least "
-            f"{checks.min_overlap:g}), "
-        )  # fmt: skip
-        vol, _ = side.volume_min
-        skew, _ = side.skew_max
-        lines.append(
-            f"  coverage  {side.side}: {side.stations} stations, {pitch}volume >= "
-            f"{100 * vol:.1f} %, skew <= {skew:.1f} deg (mount {side.mount_deg:g} deg)"
-        )
-    if len(cov.sides) > 1:
-        vol, _ = cov.combined.volume_min
-        lines.append(f"  coverage  both sides: volume >= {100 * vol:.1f} % "
-                     f"(>= {100 * checks.min_volume_coverage:g} %)")  # fmt: skip
-    return lines
-
-
-def _cause_lines(rep: Report) -> list[str]:
-    """The summary's FAIL line and one line per cause (worst first), at most
-    :data:`SUMMARY_CAUSES`."""
-    n_v, n_c = len(rep.violations), len(rep.causes)
-    lines = [f"  result    FAIL: {n_v} violation{'s' * (n_v != 1)} from {n_c} "
-             f"cause{'s' * (n_c != 1)}"]  # fmt: skip
-    for c in rep.causes[:SUMMARY_CAUSES]:
-        lines.append(f"    - {c.kind} ({c.count}x {c.check}): {c.hint}")
-    if n_c > SUMMARY_CAUSES:
-        lines.append(f"    ... {n_c - SUMMARY_CAUSES} more causes in report.json")
-    return lines
-
-
-def _summary(streamed: StreamedPlan, written: list[Path]) -> str:
-    """A short human summary of a plan."""
-    rep = streamed.report
-    cfg = streamed.config
-    counts = Counter(tm.kind.value for tm in streamed.timings)
-    parts = ", ".join(f"{n} {kind}" for kind, n in counts.items())
-    sp = rep.spacing
-    lines = [
-        f"pipescan plan: {cfg.weld.weld_type} weld, {cfg.scan.pattern.value} scan on the "
-        f"{_sides_text(streamed)} ({cfg.source})",
-        f"  segments  {rep.segments} ({parts})",
-        f"  duration  {rep.duration_s:.2f} s, {rep.samples} samples at "
-        f"T_S = {cfg.motion.sample_time:g} s",
-        f"  path      {rep.path_length_m:.4f} m (scan path, without approach and retract)",
-        f"  margins   min |d3| = {rep.min_d3_m:.4f} m (>= {cfg.checks.min_d3:g}), "
-        f"min |rho| = {rep.min_rho_m:.4f} m (>= {cfg.checks.min_rho:g})",
-    ]
-    if rep.max_tilt_t_s is not None:
-        lines.append(
-            f"  tilt      max {rep.max_tilt_deg:.2f} deg at t = {rep.max_tilt_t_s:.2f} s, "
-            f"segment {rep.max_tilt_segment} (<= {cfg.checks.tilt_limit_deg:g})"
-        )
-    if rep.min_transit_clearance_m is not None:
-        lines.append(
-            f"  clearance min {rep.min_transit_clearance_m:.4f} m off the pipes during the "
-            "approach and retract moves (>= 0)"
-        )
-    if sp.get("e_abs_m") is not None:
-        lines.append(
-            f"  spacing   d = {sp['d_m']:.6g} m, e_abs = {sp['e_abs_m']:.3g} m "
-            f"({sp['e_rel_pct']:.3g} %, {sp['method']})"
-        )
-    lines.extend(_coverage_lines(streamed))
-    if rep.ok:
-        lines.append("  result    PASS: every check holds")
-    else:
-        lines.extend(_cause_lines(rep))
-    lines.append("  wrote     " + ", ".join(str(p) for p in written))
-    return "\n".join(lines)
