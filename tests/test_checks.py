@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
@@ -9,7 +10,8 @@ import numpy as np
 import pytest
 
 from pipescan.io.config import config_from_dict
-from pipescan.planning.checks import REPORT_SCHEMA, Violation, jsonable
+from pipescan.kinematics import Manipulator
+from pipescan.planning.checks import REPORT_SCHEMA, Violation, check_trajectory, jsonable
 from pipescan.planning.planner import plan_scan
 from pipescan.planning.segments import SegmentKind
 
@@ -37,6 +39,19 @@ def _plan(**tables):
     for name, table in tables.items():
         data.setdefault(name, {}).update(table)
     return plan_scan(config_from_dict(data))
+
+
+def _checked_under(plan, **limits):
+    """The plan's trajectory checked against other joint limits than it was timed for.
+
+    A plan is timed within its own joint limits, so the joint-rate checks are tested on a
+    trajectory held to lower limits after it was planned.
+    """
+    lim = dataclasses.replace(plan.manipulator.limits, **limits)
+    manipulator = Manipulator(plan.manipulator.design, lim)
+    report = check_trajectory(plan.trajectory, manipulator, plan.config.checks,
+                              path_length=plan.path.length, part=plan.weld)  # fmt: skip
+    return dataclasses.replace(plan, report=report)
 
 
 def _expected_worst(tr, values, broken, worst="max"):
@@ -137,7 +152,7 @@ def test_joint_velocity_limit_flagged_once_per_segment():
     scan = np.isfinite(ref.u)
     peak = np.max(np.abs(ref.dq[scan, 0]))
     vmax = 0.5 * peak
-    plan = _plan(limits={"velocity": [vmax, 1.0, 0.25, 1.5]})
+    plan = _checked_under(_plan(), velocity=(vmax, 1.0, 0.25, 1.5))
     tr = plan.trajectory
     w = np.abs(tr.dq[:, 0])
     expect = _expected_worst(tr, w, w > vmax * (1 + 1e-9))
@@ -206,7 +221,7 @@ def test_joint_acceleration_and_jerk_limits_flagged_at_worst_sample(check, key, 
         return np.abs(np.concatenate([[0.0], np.diff(tr.ddq[:, 0])]) / tr.sample_time)
 
     cap = 0.5 * float(np.max(rate(ref)[scan]))
-    plan = _plan(limits={key: [cap, *defaults[1:]]})
+    plan = _checked_under(_plan(), **{key: (cap, *defaults[1:])})
     tr = plan.trajectory
     w = rate(tr)
     expect = _expected_worst(tr, w, w > cap * (1 + 1e-9))

@@ -270,7 +270,8 @@ def _cfg(**tables):
 DICT_CATALOGUE = [
     ("not a table of tables", ["weld"], r"^the config must be a table of tables, got \['weld'\]$"),
     ("unknown table", _cfg(prob={}),
-     r"^prob: unknown key \(valid: design, limits, weld, part, probe, scan, motion, checks\)$"),
+     r"^prob: unknown key \(valid: design, limits, weld, part, probe, scan, motion, checks, "
+     r"acquisition\)$"),
     ("unknown key", _cfg(motion={"sped": 1}),
      r"^motion\.sped: unknown key \(valid: speed, acceleration, jerk, sample_time, home, "
      r"remount_time\)$"),

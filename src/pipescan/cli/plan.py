@@ -328,6 +328,21 @@ def _coverage_lines(streamed: StreamedPlan) -> list[str]:
     return lines
 
 
+def _speed_line(streamed: StreamedPlan) -> str:
+    """How the path speed was held: the slowdowns by cause, and the acquisition's cap."""
+    cfg = streamed.config
+    slow = streamed.report.slowdowns
+    by_cause = Counter(f"{s['joint']} {s['quantity']}" if s["joint"] else str(s["quantity"])
+                       for s in slow)  # fmt: skip
+    causes = ", ".join(f"{n} by {cause}" for cause, n in by_cause.most_common(3))
+    least = f", least factor {min(float(s['factor']) for s in slow):.3g}" if slow else ""  # type: ignore[arg-type]
+    cap = cfg.acquisition.speed_cap
+    binds = "binding" if any(s["quantity"] == "data_rate" for s in slow) else "not binding"
+    return (f"  speed     {cfg.motion.speed:g} m/s; {len(slow)} segment slowdown(s)"
+            f"{' (' + causes + least + ')' if slow else ''}; data-rate cap {cap:.4g} m/s "
+            f"({binds})")  # fmt: skip
+
+
 def _summary(streamed: StreamedPlan, written: list[Path]) -> str:
     """A short human summary of a plan."""
     rep = streamed.report
@@ -361,6 +376,7 @@ def _summary(streamed: StreamedPlan, written: list[Path]) -> str:
             f"({sp['e_rel_pct']:.3g} %, {sp['method']})"
         )
     lines.extend(_coverage_lines(streamed))
+    lines.append(_speed_line(streamed))
     if rep.ok:
         lines.append("  result    PASS: every check holds")
     else:

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from pipescan.errors import ParameterError
 from pipescan.geometry.welds import Side, Weld
 from pipescan.kinematics import Manipulator
+from pipescan.planning.acquisition_spec import AcquisitionSpec
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.coverage.part import PartSpec, ProbeSpec
 from pipescan.planning.motion_spec import MotionSpec
@@ -41,9 +42,11 @@ class PlanConfig:
         The wall, the weld joint and its heat-affected zone (what the coverage model needs).
     probe : ProbeSpec
         The probe and its wedge.
+    acquisition : AcquisitionSpec
+        The ultrasonic instrument's data rate (the speed cap of the recording moves).
     tables : mapping of str to mapping
         The inputs as used, for the report: every parameter by table and key, defaults filled
-        in (``design, limits, weld, part, probe, scan, motion, checks``).
+        in (``design, limits, weld, part, probe, scan, motion, checks, acquisition``).
     source : str
         Where the config came from (a path, or ``"<built-in default>"``).
 
@@ -61,6 +64,7 @@ class PlanConfig:
     checks: ChecksSpec
     part: PartSpec = field(default_factory=PartSpec)
     probe: ProbeSpec = field(default_factory=ProbeSpec)
+    acquisition: AcquisitionSpec = field(default_factory=AcquisitionSpec)
     tables: Mapping[str, Mapping[str, TableValue]] = field(default_factory=dict)
     source: str = "<config>"
 

@@ -13,14 +13,17 @@ writes the files.
 
 from __future__ import annotations
 
+import dataclasses
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 from pipescan.errors import PipescanError, SingularityError, UnreachableError
 from pipescan.geometry.welds import Weld
 from pipescan.kinematics.manipulator import Manipulator
+from pipescan.planning.acquisition_spec import AcquisitionSpec
 from pipescan.planning.checks import PlanChecks, Report, SpacingSummary
+from pipescan.planning.checks.report import Jsonable
 from pipescan.planning.coverage.evaluate import measure
 from pipescan.planning.coverage.resolve import resolve_scan
 from pipescan.planning.coverage.result import Coverage
@@ -30,10 +33,12 @@ from pipescan.planning.samples import BlockSink, MotionKind, SampleBlock, Segmen
 from pipescan.planning.sampling import SampleBudget, TrajectoryStream
 from pipescan.planning.scan import ScanPath, build_passes
 from pipescan.planning.scan_spec import ScanSpec
+from pipescan.planning.speed_limit import Quantity
+from pipescan.planning.timeline import CartesianPiece, Piece
 from pipescan.planning.trajectory import Trajectory, collect_trajectory
 
 __all__ = ["Plan", "StreamedPlan", "SampleBudget", "memory_budget", "plan_scan", "stream_plan",
-           "spacing_summary"]  # fmt: skip
+           "spacing_summary", "slowdown_entries", "acquisition_summary"]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -133,6 +138,34 @@ def spacing_summary(path: ScanPath, method: str) -> SpacingSummary:
                           float(sp.closing_gap))  # fmt: skip
 
 
+def slowdown_entries(
+    timings: Sequence[SegmentTiming], pieces: Sequence[Piece]
+) -> tuple[dict[str, Jsonable], ...]:
+    """The report's ``slowdowns``: ``{segment, t0_s, t1_s, joint, quantity, factor}`` each.
+
+    One entry per slowdown of each Cartesian piece (a segment may have a ``data_rate`` entry and
+    a joint's), in time order; ``t0_s, t1_s`` the segment's span [s], ``joint`` None for the
+    data rate.
+    """
+    out: list[dict[str, Jsonable]] = []
+    for i, (tm, piece) in enumerate(zip(timings, pieces, strict=True)):
+        if not isinstance(piece, CartesianPiece):
+            continue
+        for slow in piece.slowdowns:
+            out.append({"segment": i, "t0_s": tm.start, "t1_s": tm.start + tm.duration,
+                        "joint": slow.joint, "quantity": slow.quantity.value,
+                        "factor": slow.factor})  # fmt: skip
+    return tuple(out)
+
+
+def acquisition_summary(
+    acquisition: AcquisitionSpec, slowdowns: Sequence[Mapping[str, Jsonable]]
+) -> dict[str, Jsonable]:
+    """``speed_cap_m_s`` [m/s] and ``binding``: whether the cap slowed any recording move."""
+    binding = any(s["quantity"] == Quantity.DATA_RATE.value for s in slowdowns)
+    return {"speed_cap_m_s": acquisition.speed_cap, "binding": binding}
+
+
 def _explained(exc: UnreachableError | SingularityError, zk: float) -> PipescanError:
     """An unreachable or singular pose's error, with what to change."""
     if isinstance(exc, UnreachableError):
@@ -173,13 +206,15 @@ def _run(
     checks = PlanChecks(manipulator, config.checks, config.motion.sample_time, config.weld)
     motions: list[MotionKind] = []
     try:
-        coverage = measure(manipulator, paths, config.part, config.probe)
+        coverage = measure(manipulator, paths, config.part, config.probe,
+                           scan_step=config.acquisition.scan_step)  # fmt: skip
         if remounts is None:  # a remount where the probe's mount changes between sides
             mounts = [side.mount_deg for side in coverage.sides]
             remounts = [i > 0 and mounts[i] != mounts[i - 1] for i in range(len(mounts))]
         passes = plan_passes(paths, remounts, config.motion.remount_time)
         stream = TrajectoryStream(manipulator, passes, config.motion, progress=progress,
-                                  budget=budget)  # fmt: skip
+                                  budget=budget,
+                                  speed_cap=config.acquisition.speed_cap)  # fmt: skip
         for block in stream:
             motions.extend(tm.motion for tm in stream.timings[len(motions) :])
             checks.update(block, motions)
@@ -187,14 +222,19 @@ def _run(
                 sink.write(block)
     except (UnreachableError, SingularityError) as exc:
         raise _explained(exc, manipulator.design.zk) from exc
+    slowdowns = slowdown_entries(stream.timings, stream.pieces)
+    inputs: dict[str, Jsonable] = dict(config.tables)
+    inputs["acquisition"] = {**config.tables.get("acquisition", {}),
+                             **acquisition_summary(config.acquisition, slowdowns)}  # fmt: skip
     report = checks.report(
         duration=stream.duration,
         segments=len(stream.timings),
         path_length=float(sum(path.length for path in paths)),
         spacing=spacing_summary(paths[0], scan.method.value),  # every side: the same feet
-        inputs=config.tables,
+        inputs=inputs,
         coverage=coverage,
     )
+    report = dataclasses.replace(report, slowdowns=slowdowns)
     return StreamedPlan(config, paths, tuple(stream.timings), report, coverage, scan)
 
 

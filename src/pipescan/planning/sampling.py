@@ -228,6 +228,9 @@ class TrajectoryStream:
         timed).
     budget : SampleBudget, optional
         The most samples the plan may take (checked on the timelines, before any sample).
+    speed_cap : float, optional
+        The acquisition's speed cap [m/s] on the sweeps and simple paths
+        (:func:`pipescan.planning.timeline.plan_timeline`).
 
     Raises
     ------
@@ -249,6 +252,7 @@ class TrajectoryStream:
         rows: int = BLOCK_ROWS,
         progress: Callable[[int, int], None] | None = None,
         budget: SampleBudget | None = None,
+        speed_cap: float | None = None,
     ) -> None:
         if not passes:
             raise InputError("scan: the plan has no passes")
@@ -259,7 +263,8 @@ class TrajectoryStream:
             )
         self.manipulator = manipulator
         self.passes = tuple(passes)
-        self.timelines = tuple(plan_timeline(manipulator, p.path.segments, motion)
+        self.timelines = tuple(plan_timeline(manipulator, p.path.segments, motion,
+                                             speed_cap=speed_cap)
                                for p in self.passes)  # fmt: skip
         if budget is not None:  # the retracts, timed later, are short joint moves
             duration = sum(p.pause_before + float(tl.starts[-1])

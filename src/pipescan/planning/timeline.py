@@ -16,8 +16,10 @@ is moved through in five parts, each from rest to rest:
 Before a pass that needs the probe remounted, a pause: at rest at ``home`` for the pass's
 ``pause_before`` (:func:`pause_piece`).
 
-Cartesian pieces are timed by a 1-D jerk-limited profile of their arc length, joint-space moves
-by a 4-DoF time-synchronized profile under the joint limits. The retract starts from the
+Cartesian pieces are timed by a 1-D jerk-limited profile of their arc length at the motion limits,
+scaled in time where the joints need it (:mod:`pipescan.planning.speed_limit`) and, for the
+recording moves (sweeps and simple paths), capped at the acquisition's speed; joint-space moves by
+a 4-DoF time-synchronized profile under the joint limits. The retract starts from the
 lift-off's end configuration, so it is timed once the lift-off has been sampled
 (:func:`retract_pieces`); every other piece of a pass is known before any sample is taken.
 """
@@ -38,13 +40,21 @@ from pipescan.planning.orientation import orientation_from_normal
 from pipescan.planning.profile import MotionProfile, joint_move, path_profile
 from pipescan.planning.samples import MotionKind, SegmentTiming
 from pipescan.planning.segments import PathSegment, SegmentKind, Surface, WeldCoordinates
+from pipescan.planning.speed_limit import (
+    Quantity,
+    Slowdown,
+    joint_path_derivatives,
+    speed_factor,
+)
 
 __all__ = [
     "CartesianPiece",
+    "RECORDING_KINDS",
     "JointPiece",
     "Piece",
     "Timeline",
     "plan_timeline",
+    "time_path",
     "retract_pieces",
     "pause_piece",
     "grid_range",
@@ -54,13 +64,17 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 Limits = tuple[FloatArray, FloatArray, FloatArray]
 
+#: The kinds of segment the instrument records along (held to the acquisition's speed cap).
+RECORDING_KINDS = (SegmentKind.SWEEP, SegmentKind.PATH)
+
 
 @dataclass(frozen=True)
 class CartesianPiece:
     """A move along a curve, timed by the jerk-limited profile of its arc length.
 
     ``coordinates`` is None for touch-down and lift-off; those lines hold ``phi`` and take the
-    tilt against ``fixed_normal``, the normal they run along.
+    tilt against ``fixed_normal``, the normal they run along. ``slowdowns`` says why the profile
+    is slower than the motion limits (empty when it is not).
     """
 
     kind: SegmentKind
@@ -70,6 +84,7 @@ class CartesianPiece:
     profile: MotionProfile
     coordinates: WeldCoordinates | None = None
     fixed_normal: FloatArray | None = None
+    slowdowns: tuple[Slowdown, ...] = ()
 
     @property
     def duration(self) -> float:
@@ -186,10 +201,72 @@ def _theta1_turn_offset(
     return 0.0
 
 
+def time_path(
+    manipulator: Manipulator,
+    curve: Curve,
+    length: float,
+    surface: Surface,
+    motion: MotionSpec,
+    *,
+    fixed_phi: float | None = None,
+    speed_cap: float | None = None,
+) -> tuple[MotionProfile, tuple[Slowdown, ...]]:
+    """The profile of a Cartesian piece: the motion limits, capped and scaled where needed.
+
+    With ``speed_cap`` [m/s] below ``MotionSpec.speed``, the speed limit is the cap (a
+    ``data_rate`` slowdown, if the profile at the motion limits would have gone faster). Then
+    the profile is scaled in time by the factor :func:`~pipescan.planning.speed_limit.speed_factor`
+    gives for the joints along ``curve`` (a slowdown naming the joint and the quantity).
+
+    Parameters
+    ----------
+    manipulator : Manipulator
+    curve : Curve
+    length : float
+        Its arc length [m].
+    surface : Surface
+        For the orientation rule along the curve.
+    motion : MotionSpec
+        The path limits.
+    fixed_phi : float, optional
+        ``phi`` [rad] held along the curve (touch-down, lift-off).
+    speed_cap : float, optional
+        The acquisition's speed cap [m/s] (sweeps and simple paths only).
+
+    Returns
+    -------
+    profile : MotionProfile
+    slowdowns : tuple of Slowdown
+        In the order applied: the data rate, then the joints.
+    """
+    v, a, j = motion.speed, motion.acceleration, motion.jerk
+    out: list[Slowdown] = []
+    if speed_cap is not None and speed_cap < v:
+        peak = float(path_profile(length, v, a, j).extrema()["max_abs_velocity"][0])
+        if peak > speed_cap:
+            out.append(Slowdown(Quantity.DATA_RATE, speed_cap / v))
+            v = speed_cap
+    if length > 0.0:
+        derivatives = joint_path_derivatives(manipulator, curve, surface, fixed_phi=fixed_phi)
+        joint = speed_factor(derivatives, _limits(manipulator), v, a, j)
+        if joint is not None:
+            out.append(joint)
+            k = joint.factor
+            v, a, j = k * v, k * k * a, k**3 * j
+    return path_profile(length, v, a, j), tuple(out)
+
+
 def plan_timeline(
-    manipulator: Manipulator, segments: Sequence[PathSegment], motion: MotionSpec
+    manipulator: Manipulator,
+    segments: Sequence[PathSegment],
+    motion: MotionSpec,
+    *,
+    speed_cap: float | None = None,
 ) -> Timeline:
     """Time every piece of a scan but the retract.
+
+    Every Cartesian piece is timed by :func:`time_path`; ``speed_cap`` [m/s], the
+    acquisition's, holds the sweeps and simple paths.
 
     Raises
     ------
@@ -203,9 +280,6 @@ def plan_timeline(
     home = np.asarray(motion.home, dtype=float)
     limits = _limits(manipulator)
 
-    def timed(length: float) -> MotionProfile:
-        return path_profile(length, motion.speed, motion.acceleration, motion.jerk)
-
     first, last = segments[0], segments[-1]
     p_first = first.curve.point(first.curve.interval[0])
     n_first = first.surface.inward_normal(p_first)
@@ -217,18 +291,26 @@ def plan_timeline(
     q_standoff[0] += _theta1_turn_offset(manipulator, segments, float(q_standoff[0]))
     phi_standoff = float(manipulator.forward(q_standoff)[3])  # phi_first + 2 pi k, near home
 
+    phi_last = float(orientation_from_normal(manipulator, p_last, n_last))
     touch = Line(standoff_x[:3], p_first)
     lift = Line(p_last, p_last - motion.standoff * n_last)
     approach = _transit_moves(home, q_standoff, home, theta1_first=True, limits=limits)
     pieces: list[Piece] = [JointPiece(SegmentKind.APPROACH, m) for m in approach]
+    profile, slow = time_path(manipulator, touch, touch.length, first.surface, motion,
+                              fixed_phi=phi_first)  # fmt: skip
     pieces.append(CartesianPiece(SegmentKind.APPROACH, touch, touch.length, first.surface,
-                                 timed(touch.length), fixed_normal=n_first))  # fmt: skip
+                                 profile, fixed_normal=n_first, slowdowns=slow))  # fmt: skip
     for seg in segments:
         length = float(seg.length)
-        pieces.append(CartesianPiece(seg.kind, seg.curve, length, seg.surface, timed(length),
-                                     coordinates=seg.coordinates))  # fmt: skip
+        cap = speed_cap if seg.kind in RECORDING_KINDS else None
+        profile, slow = time_path(manipulator, seg.curve, length, seg.surface, motion,
+                                  speed_cap=cap)  # fmt: skip
+        pieces.append(CartesianPiece(seg.kind, seg.curve, length, seg.surface, profile,
+                                     coordinates=seg.coordinates, slowdowns=slow))  # fmt: skip
+    profile, slow = time_path(manipulator, lift, lift.length, last.surface, motion,
+                              fixed_phi=phi_last)  # fmt: skip
     pieces.append(CartesianPiece(SegmentKind.RETRACT, lift, lift.length, last.surface,
-                                 timed(lift.length), fixed_normal=n_last))  # fmt: skip
+                                 profile, fixed_normal=n_last, slowdowns=slow))  # fmt: skip
     starts = np.concatenate([[0.0], np.cumsum([p.duration for p in pieces])])
     return Timeline(tuple(pieces), starts, home, phi_standoff, limits, motion.sample_time)
 

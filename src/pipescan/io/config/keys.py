@@ -32,6 +32,7 @@ from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
 from pipescan.geometry.welds import WELD_TYPES, SweepGeometry
 from pipescan.geometry.welds.registry import load_weld_plugins
 from pipescan.kinematics import Design, JointLimits
+from pipescan.planning.acquisition_spec import AcquisitionSpec
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.coverage.part import AUTO, PartSpec, ProbeSpec
 from pipescan.planning.motion_spec import MotionSpec
@@ -52,7 +53,7 @@ __all__ = [
 
 #: The tables of a config file, in order.
 TABLES: tuple[str, ...] = (
-    "design", "limits", "weld", "part", "probe", "scan", "motion", "checks",
+    "design", "limits", "weld", "part", "probe", "scan", "motion", "checks", "acquisition",
 )  # fmt: skip
 
 
@@ -270,6 +271,7 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
         Key("motion", "remount_time", MotionSpec, "remount_time"),
     ),
     "checks": tuple(_keys("checks", ChecksSpec)),
+    "acquisition": tuple(_keys("acquisition", AcquisitionSpec)),
 }
 
 

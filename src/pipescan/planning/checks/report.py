@@ -124,7 +124,9 @@ class Violation:
 class Report:
     """Everything measured on a plan, and the inputs as used.
 
-    ``to_dict()`` gives the ``report.json`` object (``docs/outputs.md``).
+    ``to_dict()`` gives the ``report.json`` object (``docs/outputs.md``). ``slowdowns`` lists
+    the segments timed slower than the motion limits, each ``{segment, t0_s, t1_s, joint,
+    quantity, factor}`` (:func:`pipescan.planning.planner.slowdown_entries`).
     """
 
     ok: bool
@@ -147,6 +149,7 @@ class Report:
     inputs: Mapping[str, Jsonable] = field(default_factory=dict)
     min_transit_clearance_m: float | None = None
     coverage: Mapping[str, Jsonable] | None = None
+    slowdowns: tuple[Mapping[str, Jsonable], ...] = ()
 
     def to_dict(self) -> dict[str, JSONValue]:
         """JSON-ready dict: ``schema``, the measurements, ``violations`` and the inputs."""
