@@ -4,7 +4,6 @@ what plan_scan reports; the decimating sink keeps every k-th sample and the extr
 from __future__ import annotations
 
 import dataclasses
-
 import functools
 
 import numpy as np

@@ -12,7 +12,11 @@ and a profile held to ``|sdot| <= v``, ``|sddot| <= a``, ``|sdddot| <= j`` moves
 most at ``|q'| v``, ``|q'| a + |q''| v^2`` and ``|q'| j + 3 |q''| v a + |q'''| v^3``. Scaling the
 profile in time by ``k <= 1`` (limits ``k v, k^2 a, k^3 j``) scales these bounds by ``k, k^2,
 k^3``; :func:`speed_factor` takes the largest ``k`` that keeps every bound within
-:data:`LIMIT_MARGIN` of the joint's limit.
+:data:`LIMIT_MARGIN` of the joint's limit. :func:`path_limits` starts from there and gives back
+what the joints leave: the speed first (the cruise speed), then the jerk, then the acceleration,
+each the largest that keeps every bound within the margin. Often a joint's jerk or acceleration
+limit binds only while the path speeds up and slows down, and the cruise speed stays
+``MotionSpec.speed``.
 
 ``q'`` and ``q''`` come from the instantaneous models with the path as the time (``sdot = 1``,
 ``sddot = 0``): ``q' = J^-1 x'``, ``q'' = J^-1 (x'' - Jdot(q, q') q')``, with ``x'`` and ``x''``
@@ -23,6 +27,7 @@ the arc-length derivatives of the pose (the curve's point and the orientation ru
 from __future__ import annotations
 
 import enum
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,6 +47,8 @@ __all__ = [
     "PathDerivatives",
     "joint_path_derivatives",
     "speed_factor",
+    "PathLimits",
+    "path_limits",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -74,9 +81,10 @@ class Slowdown:
     ----------
     quantity : Quantity
     factor : float
-        The time-scaling factor in ``(0, 1)``: the piece's profile has speed, acceleration and
-        jerk limits ``factor``, ``factor^2`` and ``factor^3`` times what it had before (for the
-        data rate, the speed limit alone is ``factor`` times ``MotionSpec.speed``).
+        In ``(0, 1)``. From :func:`speed_factor`: the time-scaling factor the quantity allows
+        (limits ``factor``, ``factor^2``, ``factor^3`` times those asked for). On a timed piece
+        (:func:`pipescan.planning.timeline.time_path`): the piece's duration before the
+        slowdown over its duration after it.
     joint : str or None
         The limiting joint's name (None for the data rate).
     """
@@ -220,3 +228,82 @@ def speed_factor(
         return None
     quantity = (Quantity.VELOCITY, Quantity.ACCELERATION, Quantity.JERK)[int(row)]
     return Slowdown(quantity, k, JOINT_NAMES[int(joint)])
+
+
+@dataclass(frozen=True)
+class PathLimits:
+    """The limits of a piece's profile the joints allow, and what set them.
+
+    Attributes
+    ----------
+    speed, acceleration, jerk : float
+        Limits on ``|sdot|`` [m/s], ``|sddot|`` [m/s^2], ``|sdddot|`` [m/s^3], each at most the
+        one asked for.
+    limiting : Slowdown
+        The joint and quantity that bind first, with the time-scaling factor they alone allow.
+    """
+
+    speed: float
+    acceleration: float
+    jerk: float
+    limiting: Slowdown
+
+
+_BISECTIONS = 30
+
+
+def path_limits(
+    derivatives: PathDerivatives,
+    limits: tuple[FloatArray, FloatArray, FloatArray],
+    speed: float,
+    acceleration: float,
+    jerk: float,
+    *,
+    margin: float = LIMIT_MARGIN,
+) -> PathLimits | None:
+    """The largest path limits, speed first, that keep every joint within ``margin`` of its limits.
+
+    From the time-scaled limits of :func:`speed_factor` (``k v, k^2 a, k^3 j``) the acceleration
+    and jerk are first lowered to those of the time scale ``k / 2``; then the speed, the jerk
+    and the acceleration are raised in turn, each by bisection towards the one asked for, as far
+    as every bound stays within the margin (each bound grows with each limit, so every step
+    keeps the limits feasible).
+
+    Parameters
+    ----------
+    As :func:`speed_factor`.
+
+    Returns
+    -------
+    PathLimits or None
+        None when the limits asked for keep the joints within the margin.
+    """
+    limiting = speed_factor(derivatives, limits, speed, acceleration, jerk, margin=margin)
+    if limiting is None:
+        return None
+    d1 = np.abs(derivatives.q1)
+    d2 = np.abs(derivatives.q2)
+    d3 = np.abs(derivatives.q3)
+    vel, acc, jrk = (margin * np.asarray(lim, dtype=float) for lim in limits)
+
+    def feasible(v: float, a: float, j: float) -> bool:
+        return bool(
+            np.all(d1 * v <= vel)
+            and np.all(d1 * a + d2 * v * v <= acc)
+            and np.all(d1 * j + 3.0 * d2 * v * a + d3 * v**3 <= jrk)
+        )
+
+    def raised(lo: float, hi: float, at: Callable[[float], bool]) -> float:
+        if at(hi):
+            return hi
+        for _ in range(_BISECTIONS):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if at(mid) else (lo, mid)
+        return lo
+
+    k = limiting.factor
+    v = raised(k * speed, speed, lambda x: feasible(x, k**2 * acceleration / 4.0,
+                                                   k**3 * jerk / 8.0))  # fmt: skip
+    j = raised(k**3 * jerk / 8.0, jerk, lambda x: feasible(v, k**2 * acceleration / 4.0, x))
+    a = raised(k**2 * acceleration / 4.0, acceleration, lambda x: feasible(v, x, j))
+    return PathLimits(v, a, j, limiting)

@@ -26,6 +26,7 @@ lift-off's end configuration, so it is timed once the lift-off has been sampled
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -44,7 +45,7 @@ from pipescan.planning.speed_limit import (
     Quantity,
     Slowdown,
     joint_path_derivatives,
-    speed_factor,
+    path_limits,
 )
 
 __all__ = [
@@ -215,8 +216,11 @@ def time_path(
 
     With ``speed_cap`` [m/s] below ``MotionSpec.speed``, the speed limit is the cap (a
     ``data_rate`` slowdown, if the profile at the motion limits would have gone faster). Then
-    the profile is scaled in time by the factor :func:`~pipescan.planning.speed_limit.speed_factor`
-    gives for the joints along ``curve`` (a slowdown naming the joint and the quantity).
+    the limits are lowered to what the joints allow along ``curve``: of the time-scaled limits
+    (:func:`~pipescan.planning.speed_limit.speed_factor`) and the speed-first limits
+    (:func:`~pipescan.planning.speed_limit.path_limits`), those of the shorter profile (a
+    slowdown naming the joint and the quantity that bind first). A slowdown's factor is the
+    duration before it over the duration after it.
 
     Parameters
     ----------
@@ -241,19 +245,24 @@ def time_path(
     """
     v, a, j = motion.speed, motion.acceleration, motion.jerk
     out: list[Slowdown] = []
+    profile = path_profile(length, v, a, j)
     if speed_cap is not None and speed_cap < v:
-        peak = float(path_profile(length, v, a, j).extrema()["max_abs_velocity"][0])
-        if peak > speed_cap:
-            out.append(Slowdown(Quantity.DATA_RATE, speed_cap / v))
-            v = speed_cap
+        if float(profile.extrema()["max_abs_velocity"][0]) > speed_cap:
+            capped = path_profile(length, speed_cap, a, j)
+            out.append(Slowdown(Quantity.DATA_RATE, profile.duration / capped.duration))
+            v, profile = speed_cap, capped
     if length > 0.0:
         derivatives = joint_path_derivatives(manipulator, curve, surface, fixed_phi=fixed_phi)
-        joint = speed_factor(derivatives, _limits(manipulator), v, a, j)
-        if joint is not None:
-            out.append(joint)
-            k = joint.factor
-            v, a, j = k * v, k * k * a, k**3 * j
-    return path_profile(length, v, a, j), tuple(out)
+        allowed = path_limits(derivatives, _limits(manipulator), v, a, j)
+        if allowed is not None:  # the shorter of the time-scaled profile and the speed-first
+            k = allowed.limiting.factor
+            slowed = min((path_profile(length, k * v, k * k * a, k**3 * j),
+                          path_profile(length, allowed.speed, allowed.acceleration, allowed.jerk)),
+                         key=lambda p: p.duration)  # fmt: skip
+            out.append(dataclasses.replace(allowed.limiting,
+                                           factor=profile.duration / slowed.duration))  # fmt: skip
+            profile = slowed
+    return profile, tuple(out)
 
 
 def plan_timeline(
