@@ -212,6 +212,9 @@ def _run(
             mounts = [side.mount_deg for side in coverage.sides]
             remounts = [i > 0 and mounts[i] != mounts[i - 1] for i in range(len(mounts))]
         passes = plan_passes(paths, remounts, config.motion.remount_time)
+        if budget is not None:  # at once, on a bound, before the pieces are timed point by point
+            length = float(sum(path.length for path in paths))
+            budget.check(length / config.motion.speed, config.motion.sample_time, length)
         stream = TrajectoryStream(manipulator, passes, config.motion, progress=progress,
                                   budget=budget,
                                   speed_cap=config.acquisition.speed_cap)  # fmt: skip

@@ -42,6 +42,7 @@ __all__ = [
     "LIMIT_MARGIN",
     "POINT_STEP",
     "MIN_POINTS",
+    "MAX_POINTS",
     "Quantity",
     "Slowdown",
     "PathDerivatives",
@@ -61,6 +62,9 @@ LIMIT_MARGIN = 0.97
 POINT_STEP = 0.002
 #: The fewest points per piece.
 MIN_POINTS = 33
+#: The most points per piece (a piece longer than 8 m gets them farther apart than
+#: :data:`POINT_STEP`; a memory bound, far beyond a weld's scan pieces).
+MAX_POINTS = 4097
 
 
 class Quantity(enum.Enum):
@@ -115,7 +119,7 @@ class PathDerivatives:
 
 
 def _points(length: float) -> int:
-    return max(MIN_POINTS, int(np.ceil(length / POINT_STEP)) + 1)
+    return int(np.clip(np.ceil(length / POINT_STEP) + 1, MIN_POINTS, MAX_POINTS))
 
 
 def joint_path_derivatives(
@@ -140,7 +144,8 @@ def joint_path_derivatives(
         follows the orientation rule of the surface's normal.
     points : int, optional
         Number of points, evenly spaced in the curve parameter, at least 5; by default one every
-        :data:`POINT_STEP` of arc length, at least :data:`MIN_POINTS`.
+        :data:`POINT_STEP` of arc length, at least :data:`MIN_POINTS` and at most
+        :data:`MAX_POINTS`.
 
     Returns
     -------
