@@ -64,6 +64,22 @@ def _cause_lines(rep: Report) -> list[str]:
     return lines
 
 
+def _speed_line(streamed: StreamedPlan) -> str:
+    """How the path speed was held: the slowdowns by cause, and the acquisition's cap."""
+    cfg = streamed.config
+    slow = streamed.report.slowdowns
+    by_cause = Counter(f"{s['joint']} {s['quantity']}" if s["joint"] else str(s["quantity"])
+                       for s in slow)  # fmt: skip
+    causes = ", ".join(f"{n} by {cause}" for cause, n in by_cause.most_common(3))
+    factors = [float(s["factor"]) for s in slow]  # type: ignore[arg-type]
+    least = f", least factor {min(factors):.3g}" if slow else ""
+    cap = cfg.acquisition.speed_cap
+    binds = "binding" if any(s["quantity"] == "data_rate" for s in slow) else "not binding"
+    return (f"  speed     {cfg.motion.speed:g} m/s; {len(slow)} segment slowdown(s)"
+            f"{' (' + causes + least + ')' if slow else ''}; data-rate cap {cap:.4g} m/s "
+            f"({binds})")  # fmt: skip
+
+
 def summary(streamed: StreamedPlan, written: list[Path]) -> str:
     """A short human summary of a plan."""
     rep = streamed.report
@@ -97,6 +113,7 @@ def summary(streamed: StreamedPlan, written: list[Path]) -> str:
             f"({sp['e_rel_pct']:.3g} %, {sp['method']})"
         )
     lines.extend(_coverage_lines(streamed))
+    lines.append(_speed_line(streamed))
     if rep.ok:
         lines.append("  result    PASS: every check holds")
     else:
