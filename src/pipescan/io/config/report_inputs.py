@@ -12,7 +12,7 @@ from collections.abc import Mapping
 
 from pipescan.errors import InputError
 from pipescan.io.config.build import config_from_dict
-from pipescan.io.config.keys import TABLES
+from pipescan.io.config.keys import KEYS, TABLES
 from pipescan.planning.plan_config import PlanConfig
 
 __all__ = ["config_from_report", "scan_step_from_report"]
@@ -39,7 +39,10 @@ def config_from_report(report: Mapping[str, object], *, source: str = "report.js
     for table in TABLES:
         value = report.get(table)
         if isinstance(value, Mapping):
-            data[table] = dict(value)
+            known = {key.name for key in KEYS.get(table, ())}
+            # a table the report extends with what it measured (acquisition's speed cap) keeps
+            # only its keys; the weld table's keys depend on its type and are all kept
+            data[table] = {k: v for k, v in value.items() if not known or k in known}
     scan = data.get("scan")
     if isinstance(scan, dict) and scan.get("sides") is not None:
         scan.pop("side", None)  # the report names the first of the sides as the side too
