@@ -350,11 +350,11 @@ def _summary(streamed: StreamedPlan, written: list[Path]) -> str:
             f"  tilt      max {rep.max_tilt_deg:.2f} deg at t = {rep.max_tilt_t_s:.2f} s, "
             f"segment {rep.max_tilt_segment} (<= {cfg.checks.tilt_limit_deg:g})"
         )
-    if rep.min_transit_clearance_m is not None:
-        lines.append(
-            f"  clearance min {rep.min_transit_clearance_m:.4f} m off the pipes during the "
-            "approach and retract moves (>= 0)"
-        )
+    if rep.clearance_m is not None:
+        bodies = ", ".join(f"{k} {v * 1e3:.1f}" for k, v in rep.clearance_m.items()
+                           if v is not None)  # fmt: skip
+        lines.append(f"  clearance min mm off the part: {bodies} (>= "
+                     f"{cfg.checks.min_clearance * 1e3:g})")  # fmt: skip
     if sp.get("e_abs_m") is not None:
         lines.append(
             f"  spacing   d = {sp['d_m']:.6g} m, e_abs = {sp['e_abs_m']:.3g} m "

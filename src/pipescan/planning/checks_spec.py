@@ -32,6 +32,8 @@ class ChecksSpec:
     max_skew_error_deg : float
         Largest allowed angle between the beam's heading and the direction across the weld
         toward it [deg], in ``[0, 180]``.
+    min_clearance : float
+        Smallest allowed distance of each of the arm's bodies from the part [m], ``>= 0``.
 
     Raises
     ------
@@ -47,6 +49,7 @@ class ChecksSpec:
     min_overlap: float = 0.10
     min_volume_coverage: float = 1.0
     max_skew_error_deg: float = 35.0
+    min_clearance: float = 0.005
 
     def __post_init__(self) -> None:
         set_number(self, "min_d3", gt=0.0, unit="m")
@@ -56,3 +59,4 @@ class ChecksSpec:
         set_number(self, "min_overlap", ge=0.0, le=1.0)
         set_number(self, "min_volume_coverage", ge=0.0, le=1.0)
         set_number(self, "max_skew_error_deg", ge=0.0, le=180.0, unit="deg")
+        set_number(self, "min_clearance", ge=0.0, unit="m")

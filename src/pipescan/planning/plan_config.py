@@ -8,6 +8,8 @@ from dataclasses import dataclass, field
 from pipescan.errors import ParameterError
 from pipescan.geometry.welds import Side, Weld
 from pipescan.kinematics import Manipulator
+from pipescan.planning.arm_clearance import BODY_NAMES, ArmClearance
+from pipescan.planning.bodies_spec import BodiesSpec
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.coverage.part import PartSpec, ProbeSpec
 from pipescan.planning.motion_spec import MotionSpec
@@ -46,11 +48,15 @@ class PlanConfig:
         in (``design, limits, weld, part, probe, scan, motion, checks``).
     source : str
         Where the config came from (a path, or ``"<built-in default>"``).
+    bodies : BodiesSpec
+        The sizes of the arm's bodies for the clearance check.
 
     Raises
     ------
     ParameterError
-        ``MotionSpec.home[j]`` outside joint ``j``'s position limits.
+        ``MotionSpec.home[j]`` outside joint ``j``'s position limits; ``Design.a1`` that puts
+        the joint-2 axis (less link 1's radius) inside the clamped pipe or its clamp ring;
+        ``MotionSpec.home`` that puts a body of the arm inside the part.
     """
 
     manipulator: Manipulator
@@ -63,6 +69,7 @@ class PlanConfig:
     probe: ProbeSpec = field(default_factory=ProbeSpec)
     tables: Mapping[str, Mapping[str, TableValue]] = field(default_factory=dict)
     source: str = "<config>"
+    bodies: BodiesSpec = field(default_factory=BodiesSpec)
 
     def __post_init__(self) -> None:
         limits = self.manipulator.limits
@@ -76,3 +83,28 @@ class PlanConfig:
                     f"must lie within the joint limits [{lo:.12g}, {hi:.12g}]",
                     index=j,
                 )
+        self._check_arm_exists()
+
+    def _check_arm_exists(self) -> None:
+        """Refuse an arm that cannot be built around this pipe, or parks inside the part."""
+        design = self.manipulator.design
+        radius = self.weld.clamped_radius
+        ring, link1 = self.bodies.clamp_ring[0], self.bodies.link_radius[0]
+        if design.a1 - link1 <= radius + ring:
+            raise ParameterError(
+                "Design", "a1", design.a1,
+                f"must exceed the clamped pipe's radius {radius:.6g} m + the clamp ring's "
+                f"thickness {ring:.6g} m + link 1's radius {link1:.6g} m "
+                f"(= {radius + ring + link1:.6g} m): the joint-2 axis would lie inside the pipe "
+                "or its clamp ring",
+            )  # fmt: skip
+        arm = ArmClearance.build(design, self.weld, self.part, self.probe, self.bodies)
+        home = self.motion.home
+        d = arm.distances([home])[0]
+        worst = int(d.argmin())
+        if d[worst] < 0.0:
+            raise ParameterError(
+                "MotionSpec", "home", list(home),
+                f"puts {BODY_NAMES[worst]} {-d[worst] * 1e3:.3g} mm inside the part (the pipes, "
+                "the weld cap or the clamp ring): a home posture clear of the part",
+            )  # fmt: skip

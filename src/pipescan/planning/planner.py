@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from pipescan.errors import PipescanError, SingularityError, UnreachableError
 from pipescan.geometry.welds import Weld
 from pipescan.kinematics.manipulator import Manipulator
+from pipescan.planning.arm_clearance import ArmClearance
 from pipescan.planning.checks import PlanChecks, Report, SpacingSummary
 from pipescan.planning.coverage.evaluate import measure
 from pipescan.planning.coverage.resolve import resolve_scan
@@ -31,6 +32,7 @@ from pipescan.planning.sampling import SampleBudget, TrajectoryStream
 from pipescan.planning.scan import ScanPath, build_passes
 from pipescan.planning.scan_spec import ScanSpec
 from pipescan.planning.trajectory import Trajectory, collect_trajectory
+from pipescan.planning.transit import TransitGuard
 
 __all__ = ["Plan", "StreamedPlan", "SampleBudget", "memory_budget", "plan_scan", "stream_plan",
            "spacing_summary"]  # fmt: skip
@@ -170,16 +172,21 @@ def _run(
     manipulator = config.manipulator
     scan = resolve_scan(config.weld, config.scan, config.part, config.probe, config.checks)
     paths = build_passes(config.weld, scan)
-    checks = PlanChecks(manipulator, config.checks, config.motion.sample_time, config.weld)
     motions: list[MotionKind] = []
     try:
         coverage = measure(manipulator, paths, config.part, config.probe)
+        arm = ArmClearance.build(manipulator.design, config.weld, config.part, config.probe,
+                                 config.bodies, mounts_deg={s.side: s.mount_deg
+                                                            for s in coverage.sides},
+                                 min_clearance=config.checks.min_clearance)  # fmt: skip
+        checks = PlanChecks(manipulator, config.checks, config.motion.sample_time, arm)
+        guard = TransitGuard(manipulator, arm, config.checks.min_clearance)
         if remounts is None:  # a remount where the probe's mount changes between sides
             mounts = [side.mount_deg for side in coverage.sides]
             remounts = [i > 0 and mounts[i] != mounts[i - 1] for i in range(len(mounts))]
         passes = plan_passes(paths, remounts, config.motion.remount_time)
         stream = TrajectoryStream(manipulator, passes, config.motion, progress=progress,
-                                  budget=budget)  # fmt: skip
+                                  budget=budget, guard=guard)  # fmt: skip
         for block in stream:
             motions.extend(tm.motion for tm in stream.timings[len(motions) :])
             checks.update(block, motions)

@@ -39,6 +39,7 @@ from pipescan.planning.timeline import (
     plan_timeline,
     retract_pieces,
 )
+from pipescan.planning.transit import TransitGuard
 
 __all__ = ["BLOCK_ROWS", "SampleBudget", "TrajectoryStream"]
 
@@ -228,6 +229,8 @@ class TrajectoryStream:
         timed).
     budget : SampleBudget, optional
         The most samples the plan may take (checked on the timelines, before any sample).
+    guard : TransitGuard, optional
+        What the approach and retract moves keep clear of (lifted along the normal if needed).
 
     Raises
     ------
@@ -249,6 +252,7 @@ class TrajectoryStream:
         rows: int = BLOCK_ROWS,
         progress: Callable[[int, int], None] | None = None,
         budget: SampleBudget | None = None,
+        guard: TransitGuard | None = None,
     ) -> None:
         if not passes:
             raise InputError("scan: the plan has no passes")
@@ -259,7 +263,8 @@ class TrajectoryStream:
             )
         self.manipulator = manipulator
         self.passes = tuple(passes)
-        self.timelines = tuple(plan_timeline(manipulator, p.path.segments, motion)
+        self.guard = guard
+        self.timelines = tuple(plan_timeline(manipulator, p.path.segments, motion, guard)
                                for p in self.passes)  # fmt: skip
         if budget is not None:  # the retracts, timed later, are short joint moves
             duration = sum(p.pause_before + float(tl.starts[-1])
@@ -322,7 +327,7 @@ class TrajectoryStream:
                 done += 1
                 if self.progress is not None:
                     self.progress(done, n_total)
-            retract = retract_pieces(tl, state.q)
+            retract = retract_pieces(tl, state.q, self.guard)
             n_total += len(retract) - 2
             starts = clock + np.concatenate([[0.0], np.cumsum([m.duration for m in retract])])
             indices = [self._add(move, float(start), p, side)

@@ -38,6 +38,7 @@ from pipescan.planning.orientation import orientation_from_normal
 from pipescan.planning.profile import MotionProfile, joint_move, path_profile
 from pipescan.planning.samples import MotionKind, SegmentTiming
 from pipescan.planning.segments import PathSegment, SegmentKind, Surface, WeldCoordinates
+from pipescan.planning.transit import TransitGuard, clear_transit
 
 __all__ = [
     "CartesianPiece",
@@ -143,7 +144,14 @@ def _limits(manipulator: Manipulator) -> Limits:
 
 
 def _transit_moves(
-    q_from: FloatArray, q_to: FloatArray, home: FloatArray, *, theta1_first: bool, limits: Limits
+    q_from: FloatArray,
+    q_to: FloatArray,
+    home: FloatArray,
+    *,
+    theta1_first: bool,
+    limits: Limits,
+    guard: TransitGuard | None = None,
+    normal: FloatArray | None = None,
 ) -> list[MotionProfile]:
     """The joint-space moves between ``home`` and a stand-off configuration, clear of the pipes.
 
@@ -152,15 +160,24 @@ def _transit_moves(
     azimuth: for the approach (``theta1_first``) turn first, then change the posture; for the
     retract the reverse. Moves of zero length are left out; when both are (the stand-off pose is
     ``home`` itself), the one direct move is kept so that the segment list stays the same shape.
+    With a ``guard`` (and the inward ``normal`` at the stand-off's foot), a transit that would
+    come too near the part is lifted along the normal first
+    (:func:`pipescan.planning.transit.clear_transit`).
     """
-    via = np.concatenate([[q_to[0] if theta1_first else q_from[0]], home[1:]])
-    waypoints = [np.asarray(q_from, dtype=float), via, np.asarray(q_to, dtype=float)]
-    moves = [
-        joint_move(a, b, *limits)
-        for a, b in zip(waypoints[:-1], waypoints[1:], strict=True)
-        if np.max(np.abs(b - a)) > 1e-12
-    ]
-    return moves or [joint_move(waypoints[0], waypoints[-1], *limits)]
+
+    def plain(a: FloatArray, b: FloatArray) -> list[MotionProfile]:
+        via = np.concatenate([[b[0] if theta1_first else a[0]], home[1:]])
+        waypoints = [np.asarray(a, dtype=float), via, np.asarray(b, dtype=float)]
+        moves = [
+            joint_move(p, r, *limits)
+            for p, r in zip(waypoints[:-1], waypoints[1:], strict=True)
+            if np.max(np.abs(r - p)) > 1e-12
+        ]
+        return moves or [joint_move(waypoints[0], waypoints[-1], *limits)]
+
+    return clear_transit(plain, np.asarray(q_from, dtype=float), np.asarray(q_to, dtype=float),
+                         approach=theta1_first, guard=guard, normal=normal,
+                         limits=limits)  # fmt: skip
 
 
 def _theta1_turn_offset(
@@ -187,9 +204,13 @@ def _theta1_turn_offset(
 
 
 def plan_timeline(
-    manipulator: Manipulator, segments: Sequence[PathSegment], motion: MotionSpec
+    manipulator: Manipulator,
+    segments: Sequence[PathSegment],
+    motion: MotionSpec,
+    guard: TransitGuard | None = None,
 ) -> Timeline:
-    """Time every piece of a scan but the retract.
+    """Time every piece of a scan but the retract (the approach lifted clear of the part when
+    a ``guard`` says it must be).
 
     Raises
     ------
@@ -219,7 +240,8 @@ def plan_timeline(
 
     touch = Line(standoff_x[:3], p_first)
     lift = Line(p_last, p_last - motion.standoff * n_last)
-    approach = _transit_moves(home, q_standoff, home, theta1_first=True, limits=limits)
+    approach = _transit_moves(home, q_standoff, home, theta1_first=True, limits=limits,
+                              guard=guard, normal=n_first)  # fmt: skip
     pieces: list[Piece] = [JointPiece(SegmentKind.APPROACH, m) for m in approach]
     pieces.append(CartesianPiece(SegmentKind.APPROACH, touch, touch.length, first.surface,
                                  timed(touch.length), fixed_normal=n_first))  # fmt: skip
@@ -233,10 +255,15 @@ def plan_timeline(
     return Timeline(tuple(pieces), starts, home, phi_standoff, limits, motion.sample_time)
 
 
-def retract_pieces(timeline: Timeline, q_end: FloatArray) -> tuple[JointPiece, ...]:
-    """The retract moves from the lift-off's end configuration ``q_end`` back to ``home``."""
+def retract_pieces(
+    timeline: Timeline, q_end: FloatArray, guard: TransitGuard | None = None
+) -> tuple[JointPiece, ...]:
+    """The retract moves from the lift-off's end configuration ``q_end`` back to ``home``
+    (lifted clear of the part first when a ``guard`` says it must be)."""
+    lift = timeline.pieces[-1]
+    normal = lift.fixed_normal if isinstance(lift, CartesianPiece) else None
     moves = _transit_moves(q_end, timeline.home, timeline.home, theta1_first=False,
-                           limits=timeline.limits)  # fmt: skip
+                           limits=timeline.limits, guard=guard, normal=normal)  # fmt: skip
     return tuple(JointPiece(SegmentKind.RETRACT, m) for m in moves)
 
 

@@ -44,6 +44,7 @@ from pipescan.geometry.arclength.quadrature import arc_length
 from pipescan.geometry.curves.base import TWO_PI, Z0, Curve, Reversed, check_range
 from pipescan.geometry.curves.nearest import nearest_on_curve
 from pipescan.geometry.curves.primitives import CircleArc
+from pipescan.geometry.solids import PointSolid, Solid
 from pipescan.geometry.surfaces import Surface
 from pipescan.validation import check_number
 
@@ -304,6 +305,28 @@ class Weld(abc.ABC):
         shape ``points.shape[:-1]``."""
 
     # -- shared behaviour, overridden where a weld type knows more ---------------------------
+
+    @property
+    def clamped_radius(self) -> float:
+        """Outer radius of the pipe the manipulator is clamped around [m] (by default, how deep
+        the base origin lies inside the part)."""
+        return float(-self.clearance(np.zeros(3)))
+
+    def solids(self, cap_width: float = 0.0, cap_height: float = 0.0) -> tuple[Solid, ...]:
+        """The part as solids for the arm's clearance: its pipes and the weld cap.
+
+        Parameters
+        ----------
+        cap_width, cap_height : float [m]
+            The weld cap's width at the surface and its height above it (no cap when either
+            is 0).
+
+        Returns
+        -------
+        tuple of Solid
+            By default one solid known by :meth:`clearance` alone.
+        """
+        return (PointSolid("part", self.clearance),)
 
     @property
     def closed(self) -> bool:

@@ -26,6 +26,7 @@ from pipescan.geometry.curves.cylinders import (
     RunPipeSection,
 )
 from pipescan.geometry.curves.primitives import Line, ShiftedCurve
+from pipescan.geometry.solids import Cylinder, HalfSpace, Inflated, Intersection, Solid
 from pipescan.geometry.surfaces import CylinderSurface
 from pipescan.geometry.welds.base import (
     SCAN,
@@ -189,6 +190,24 @@ class BranchWeld(Weld):
         run = self.surface(Side.RUN).distance(p)
         branch = np.where(p[..., 2] > self.z0k, self.surface(Side.BRANCH).distance(p), np.inf)
         return np.minimum(run, branch)
+
+    @property
+    def clamped_radius(self) -> float:
+        return self.r1
+
+    def solids(self, cap_width: float = 0.0, cap_height: float = 0.0) -> tuple[Solid, ...]:
+        """The run pipe V2 (an infinite cylinder), the branch pipe V1 (the cylinder above V2's
+        axis) and the cap: the corner between them filled to ``cap_height`` off both pipes
+        and to ``cap_width / 2`` off each (the points that near to both)."""
+        axis_plane = np.array([0.0, 0.0, self.z0k])
+        run = Cylinder("run", self.r2, axis_plane, self.run_axis)
+        branch = Intersection("branch", (Cylinder("branch", self.r1),
+                                         HalfSpace("branch", axis_plane, -Z0)))  # fmt: skip
+        if cap_width <= 0.0 or cap_height <= 0.0:
+            return run, branch
+        reach = min(cap_height, 0.5 * cap_width)
+        cap = Intersection("cap", (Inflated("cap", run, reach), Inflated("cap", branch, reach)))
+        return run, branch, cap
 
     def length_to_side(self, w0: float, w1: float) -> float:
         """Shortest run-side section length from the weld to V2's side over ``[w0, w1]`` [m]."""

@@ -10,6 +10,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from pipescan.geometry.curves.base import TWO_PI, Z0
 from pipescan.geometry.curves.primitives import CircleArc, Line
+from pipescan.geometry.solids import Cylinder, Solid, girth_cap
 from pipescan.geometry.surfaces import CylinderSurface
 from pipescan.geometry.welds.base import (
     AffineOffset,
@@ -121,6 +122,17 @@ class CircumferentialWeld(Weld):
         Positive outside the pipe, negative inside it (where the probe would collide).
         """
         return CylinderSurface(self.radius).distance(points)
+
+    @property
+    def clamped_radius(self) -> float:
+        return self.radius
+
+    def solids(self, cap_width: float = 0.0, cap_height: float = 0.0) -> tuple[Solid, ...]:
+        """The pipe (an infinite cylinder) and the cap, a band around it (:func:`girth_cap`)."""
+        pipe = Cylinder("pipe", self.radius)
+        if cap_width <= 0.0 or cap_height <= 0.0:
+            return (pipe,)
+        return pipe, girth_cap(self.radius, self.z_weld, cap_width, cap_height)
 
     def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]:
         if side is not None:

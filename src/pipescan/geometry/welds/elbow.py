@@ -13,6 +13,7 @@ from pipescan.errors import ParameterError
 from pipescan.geometry.curves.base import TWO_PI, Z0, Curve
 from pipescan.geometry.curves.primitives import CircleArc, Line
 from pipescan.geometry.curves.torus import Torus, TorusCircle, TorusOffsetCurve
+from pipescan.geometry.solids import Cylinder, HalfSpace, Intersection, Solid, SolidTorus, girth_cap
 from pipescan.geometry.surfaces import CylinderSurface, Surface, TorusSurface
 from pipescan.geometry.welds.base import (
     SCAN,
@@ -247,6 +248,28 @@ class ElbowWeld(Weld):
         on_bend = (theta >= 0.0) & (theta <= self.bend_angle)
         bend = np.where(on_bend, TorusSurface(t).distance(p), np.inf)
         return np.minimum(pipe, bend)
+
+    @property
+    def clamped_radius(self) -> float:
+        return self.radius
+
+    def solids(self, cap_width: float = 0.0, cap_height: float = 0.0) -> tuple[Solid, ...]:
+        """The straight pipe (the cylinder above ``z_weld``), the elbow (the solid torus between
+        the planes of bend angle 0 and ``bend_angle``; no pipe beyond its outlet) and the cap,
+        a band around the girth weld (:func:`girth_cap`)."""
+        t = self.torus
+        weld_plane = np.array([0.0, 0.0, self.z_weld])
+        pipe = Intersection("pipe", (Cylinder("pipe", self.radius),
+                                     HalfSpace("pipe", weld_plane, -Z0)))  # fmt: skip
+        b = self.bend_angle
+        torus = SolidTorus("elbow", t.centre, t.e1, t.e2, t.e3, t.bend_radius, t.tube_radius)
+        elbow = Intersection("elbow", (
+            torus, HalfSpace("elbow", t.centre, -t.e2),
+            HalfSpace("elbow", t.centre, -(math.sin(b) * t.e1 - math.cos(b) * t.e2)),
+        ))  # fmt: skip
+        if cap_width <= 0.0 or cap_height <= 0.0:
+            return pipe, elbow
+        return pipe, elbow, girth_cap(self.radius, self.z_weld, cap_width, cap_height)
 
     def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]:
         if side is not None:

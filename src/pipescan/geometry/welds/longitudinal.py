@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 from pipescan.errors import ParameterError
 from pipescan.geometry.curves.base import Z0
 from pipescan.geometry.curves.primitives import AxialLine, CircleArc
+from pipescan.geometry.solids import Cylinder, HalfSpace, Intersection, Slab, Solid
 from pipescan.geometry.surfaces import CylinderSurface
 from pipescan.geometry.welds.base import (
     SCAN,
@@ -202,6 +203,29 @@ class LongitudinalWeld(Weld):
         Positive outside the pipe, negative inside it (where the probe would collide).
         """
         return CylinderSurface(self.radius).distance(points)
+
+    @property
+    def clamped_radius(self) -> float:
+        return self.radius
+
+    def solids(self, cap_width: float = 0.0, cap_height: float = 0.0) -> tuple[Solid, ...]:
+        """The pipe (an infinite cylinder) and the cap: the seam's strip ``cap_width`` wide (an
+        azimuth wedge of half-angle ``cap_width / (2 radius)``), ``cap_height`` proud, from
+        ``z_start`` to ``z_end``."""
+        pipe = Cylinder("pipe", self.radius)
+        if cap_width <= 0.0 or cap_height <= 0.0:
+            return (pipe,)
+        a, half = self.azimuth, min(0.5 * cap_width / self.radius, 0.5 * math.pi)
+        origin = np.zeros(3)
+        plus = np.array([-math.sin(a + half), math.cos(a + half), 0.0])
+        minus = np.array([math.sin(a - half), -math.cos(a - half), 0.0])
+        mid = np.array([0.0, 0.0, 0.5 * (self.z_start + self.z_end)])
+        cap = Intersection("cap", (
+            Cylinder("cap", self.radius + cap_height), HalfSpace("cap", origin, plus),
+            HalfSpace("cap", origin, minus),
+            Slab("cap", mid, Z0, 0.5 * (self.z_end - self.z_start)),
+        ))  # fmt: skip
+        return pipe, cap
 
     def meshes(self, side: Side | None = None, extent: float = 0.15) -> list[Mesh]:
         if side is not None:

@@ -17,6 +17,7 @@ from pipescan.errors import ConfigError, ParameterError, short_repr
 from pipescan.geometry.welds import WELD_TYPES, Side, Weld
 from pipescan.geometry.welds.registry import load_weld_plugins
 from pipescan.kinematics import Design, JointLimits, Manipulator
+from pipescan.planning.bodies_spec import BodiesSpec
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.coverage.part import PartSpec, ProbeSpec
 from pipescan.planning.motion_spec import MotionSpec
@@ -140,9 +141,10 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
         side = scan_sides(weld, scan)[0]
         motion = MotionSpec(**args.get(MotionSpec, {}))  # type: ignore[arg-type]
         checks = ChecksSpec(**args.get(ChecksSpec, {}))  # type: ignore[arg-type]
+        bodies = BodiesSpec(**args.get(BodiesSpec, {}))  # type: ignore[arg-type]
         tables = tables_as_used(weld, side, {Design: design, JointLimits: limits, PartSpec: part,
                                              ProbeSpec: probe, ScanSpec: scan, MotionSpec: motion,
-                                             ChecksSpec: checks})  # fmt: skip
+                                             ChecksSpec: checks, BodiesSpec: bodies})  # fmt: skip
         return PlanConfig(
             manipulator=manipulator,
             weld=weld,
@@ -154,6 +156,7 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
             probe=probe,
             tables=tables,
             source=source,
+            bodies=bodies,
         )
 
 

@@ -32,6 +32,7 @@ from pipescan.geometry.arclength import ArcLengthMethod, SpacingMode
 from pipescan.geometry.welds import WELD_TYPES, SweepGeometry
 from pipescan.geometry.welds.registry import load_weld_plugins
 from pipescan.kinematics import Design, JointLimits
+from pipescan.planning.bodies_spec import BodiesSpec
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.coverage.part import AUTO, PartSpec, ProbeSpec
 from pipescan.planning.motion_spec import MotionSpec
@@ -52,7 +53,7 @@ __all__ = [
 
 #: The tables of a config file, in order.
 TABLES: tuple[str, ...] = (
-    "design", "limits", "weld", "part", "probe", "scan", "motion", "checks",
+    "design", "limits", "weld", "part", "probe", "scan", "motion", "checks", "bodies",
 )  # fmt: skip
 
 
@@ -270,6 +271,14 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
         Key("motion", "remount_time", MotionSpec, "remount_time"),
     ),
     "checks": tuple(_keys("checks", ChecksSpec)),
+    "bodies": (
+        Key("bodies", "link_radius", BodiesSpec, "link_radius", Shape.NUMBERS, 3),
+        Key("bodies", "holder_length", BodiesSpec, "holder_length", Shape.NUMBER_OR_AUTO),
+        Key("bodies", "holder_width", BodiesSpec, "holder_width", Shape.NUMBER_OR_AUTO),
+        Key("bodies", "holder_height", BodiesSpec, "holder_height"),
+        Key("bodies", "contact_height", BodiesSpec, "contact_height"),
+        Key("bodies", "clamp_ring", BodiesSpec, "clamp_ring", Shape.NUMBERS, 2),
+    ),
 }
 
 

@@ -12,7 +12,8 @@ The checks, each measured on every sample of the trajectory's global time grid, 
   ``|rho|`` (type 1) at least ``min_d3`` and ``min_rho``;
 * ``tilt``: the angle between the transducer axis and the inward normal at most
   ``tilt_limit_deg`` (scan, touch-down and lift-off samples);
-* ``clearance``: the probe point outside the pipes during the joint-space moves;
+* ``clearance``: every body of the arm (links, probe holder) ``min_clearance`` off the pipes,
+  the weld cap and the clamp ring, on every sample;
 * ``spacing``: the worst sweep-spacing error ``e_abs`` at most ``max_spacing_error``
   (meandering scans).
 
@@ -23,7 +24,7 @@ joint, segment), at the segment's worst sample.
 
 from __future__ import annotations
 
-from pipescan.planning.checks.clearance import CLEARANCE_TOL, ClearanceCheck, Part
+from pipescan.planning.checks.clearance import CLEARANCE_TOL, ClearanceCheck
 from pipescan.planning.checks.joints import JointJerkCheck, JointPositionCheck, JointRateCheck
 from pipescan.planning.checks.margins import SingularityCheck
 from pipescan.planning.checks.report import (
@@ -51,7 +52,6 @@ __all__ = [
     "JointRateCheck",
     "Jsonable",
     "JSONValue",
-    "Part",
     "PlanChecks",
     "Report",
     "SingularityCheck",

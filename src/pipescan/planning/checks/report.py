@@ -145,7 +145,7 @@ class Report:
     max_abs_dddq: tuple[float, ...]
     spacing: Mapping[str, float | str | None]
     inputs: Mapping[str, Jsonable] = field(default_factory=dict)
-    min_transit_clearance_m: float | None = None
+    clearance_m: Mapping[str, float | None] | None = None
     coverage: Mapping[str, Jsonable] | None = None
 
     def to_dict(self) -> dict[str, JSONValue]:

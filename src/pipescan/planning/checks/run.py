@@ -5,7 +5,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 from pipescan.kinematics.manipulator import Manipulator
-from pipescan.planning.checks.clearance import ClearanceCheck, Part
+from pipescan.planning.arm_clearance import ArmClearance
+from pipescan.planning.checks.clearance import ClearanceCheck
 from pipescan.planning.checks.coverage import coverage_violations
 from pipescan.planning.checks.joints import JointPositionCheck, joint_rate_checks
 from pipescan.planning.checks.margins import SingularityCheck
@@ -33,9 +34,9 @@ class PlanChecks:
         The thresholds.
     sample_time : float
         ``T_S`` [s] (for the jerk).
-    part : Part, optional
-        The weld's pipes as solids: the probe point must stay outside them during the
-        joint-space moves (check ``clearance``); without it that check is skipped.
+    clearance : ArmClearance, optional
+        The arm's bodies and the part's solids: every body must stay ``checks.min_clearance``
+        off the part on every sample (check ``clearance``); without it that check is skipped.
     """
 
     def __init__(
@@ -43,7 +44,7 @@ class PlanChecks:
         manipulator: Manipulator,
         checks: ChecksSpec,
         sample_time: float,
-        part: Part | None = None,
+        clearance: ArmClearance | None = None,
     ) -> None:
         self.spec = checks
         self.position = JointPositionCheck(manipulator.limits)
@@ -51,7 +52,8 @@ class PlanChecks:
                                                                         sample_time)  # fmt: skip
         self.singularity = SingularityCheck(manipulator.design, checks.min_d3, checks.min_rho)
         self.tilt = TiltCheck(checks.tilt_limit_deg)
-        self.clearance = None if part is None else ClearanceCheck(part)
+        self.clearance = (None if clearance is None
+                          else ClearanceCheck(clearance, checks.min_clearance))  # fmt: skip
         self.samples = 0
 
     @property
@@ -105,8 +107,7 @@ class PlanChecks:
             max_abs_dddq=tuple(float(v) for v in self.jerk.max_abs),
             spacing={} if spacing is None else spacing.to_dict(),
             inputs=dict(inputs or {}),
-            min_transit_clearance_m=None if self.clearance is None
-            else self.clearance.min_clearance_m,
+            clearance_m=None if self.clearance is None else dict(self.clearance.min_clearance_m),
             coverage=None if coverage is None else coverage_summary(coverage),
         )  # fmt: skip
 
@@ -119,7 +120,7 @@ def check_trajectory(
     path_length: float,
     spacing: SpacingSummary | None = None,
     inputs: Mapping[str, Jsonable] | None = None,
-    part: Part | None = None,
+    clearance: ArmClearance | None = None,
     coverage: Coverage | None = None,
 ) -> Report:
     """Measure an in-memory trajectory against the joint limits and the checks' thresholds.
@@ -137,9 +138,9 @@ def check_trajectory(
     inputs : mapping, optional
         The inputs as used (``design, limits, weld, scan, motion, checks``), copied into the
         report.
-    part : Part, optional
-        The weld's pipes as solids, for the ``clearance`` check (reported as
-        ``min_transit_clearance_m``); without it the check is skipped and the key is null.
+    clearance : ArmClearance, optional
+        The arm's bodies and the part's solids, for the ``clearance`` check (reported as
+        ``clearance_m``); without it the check is skipped and the key is null.
     coverage : Coverage, optional
         The scan's coverage (:func:`pipescan.planning.coverage.evaluate.measure`), for the
         coverage checks and the report's ``coverage``; without it both are left out.
@@ -148,7 +149,7 @@ def check_trajectory(
     -------
     Report
     """
-    run = PlanChecks(manipulator, checks, trajectory.sample_time, part)
+    run = PlanChecks(manipulator, checks, trajectory.sample_time, clearance)
     for block in trajectory.blocks():
         run.update(block, trajectory.motions)
     return run.report(duration=trajectory.duration, segments=trajectory.segments,

@@ -1,0 +1,301 @@
+"""Convex solids with closed-form distances: cylinder, half-space, slab; inflated and
+intersected solids."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from pipescan.errors import InputError
+from pipescan.geometry.solids.base import (
+    _EDGES,
+    DEFAULT_STEP,
+    FloatArray,
+    Solid,
+    box_vertices,
+    point_segment_2d,
+    unit_vector,
+)
+
+__all__ = ["Cylinder", "HalfSpace", "Slab", "Inflated", "Intersection"]
+
+
+@dataclass(frozen=True)
+class Cylinder(Solid):
+    """An infinite solid cylinder: points within ``radius`` of the line through ``origin``
+    along ``axis``. Points, capsules and boxes in closed form, exact."""
+
+    name: str
+    radius: float
+    origin: FloatArray = field(default_factory=lambda: np.zeros(3))
+    axis: FloatArray = field(default_factory=lambda: np.array([0.0, 0.0, 1.0]))
+    across: FloatArray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.radius) and self.radius > 0.0):
+            raise InputError(f"Cylinder.radius must be > 0, got {self.radius!r}")
+        object.__setattr__(self, "radius", float(self.radius))
+        object.__setattr__(self, "origin", np.asarray(self.origin, dtype=float).reshape(3))
+        axis = unit_vector("Cylinder.axis", self.axis)
+        object.__setattr__(self, "axis", axis)
+        e1 = np.cross(axis, [1.0, 0.0, 0.0] if abs(axis[0]) < 0.9 else [0.0, 1.0, 0.0])
+        e1 /= np.linalg.norm(e1)
+        object.__setattr__(self, "across", np.stack([e1, np.cross(axis, e1)], axis=-1))
+
+    def _plane(self, points: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Coordinates of points in the plane across the axis, origin on the axis."""
+        xy = (np.asarray(points, dtype=float) - self.origin) @ self.across
+        return xy[..., 0], xy[..., 1]
+
+    @property
+    def convex(self) -> bool:
+        return True
+
+    def distance(self, points: ArrayLike) -> FloatArray:
+        x, y = self._plane(points)
+        return np.hypot(x, y) - self.radius
+
+    def capsule_distance(
+        self,
+        a: ArrayLike,
+        b: ArrayLike,
+        radius: float,
+        *,
+        step: float = DEFAULT_STEP,
+        far: float = math.inf,
+    ) -> FloatArray:
+        (ax, ay), (bx, by) = self._plane(a), self._plane(b)
+        return point_segment_2d(ax, ay, bx, by) - self.radius - radius
+
+    def box_distance(
+        self,
+        centre: ArrayLike,
+        axes: ArrayLike,
+        half: ArrayLike,
+        *,
+        step: float = DEFAULT_STEP,
+        far: float = math.inf,
+    ) -> FloatArray:
+        x, y = self._plane(box_vertices(centre, axes, half))
+        i, j = _EDGES[:, 0], _EDGES[:, 1]  # the twelve edges, projected across the axis
+        best = point_segment_2d(x[..., i], y[..., i], x[..., j], y[..., j]).min(axis=-1)
+        return best - self.radius
+
+
+@dataclass(frozen=True)
+class HalfSpace(Solid):
+    """The points behind the plane through ``point`` with outward unit ``normal``:
+    ``(p - point) . normal <= 0``. Exact for points, capsules and boxes."""
+
+    name: str
+    point: FloatArray
+    normal: FloatArray
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "point", np.asarray(self.point, dtype=float).reshape(3))
+        object.__setattr__(self, "normal", unit_vector("HalfSpace.normal", self.normal))
+
+    @property
+    def convex(self) -> bool:
+        return True
+
+    def distance(self, points: ArrayLike) -> FloatArray:
+        return (np.asarray(points, dtype=float) - self.point) @ self.normal
+
+    def capsule_distance(
+        self,
+        a: ArrayLike,
+        b: ArrayLike,
+        radius: float,
+        *,
+        step: float = DEFAULT_STEP,
+        far: float = math.inf,
+    ) -> FloatArray:
+        return np.minimum(self.distance(a), self.distance(b)) - radius
+
+    def box_distance(
+        self,
+        centre: ArrayLike,
+        axes: ArrayLike,
+        half: ArrayLike,
+        *,
+        step: float = DEFAULT_STEP,
+        far: float = math.inf,
+    ) -> FloatArray:
+        reach = np.abs(np.asarray(axes, dtype=float) @ self.normal) @ np.asarray(half, dtype=float)
+        return self.distance(centre) - reach
+
+
+@dataclass(frozen=True)
+class Slab(Solid):
+    """The points within ``half_width`` of the plane through ``point`` across unit ``normal``.
+    Exact for points, capsules and boxes."""
+
+    name: str
+    point: FloatArray
+    normal: FloatArray
+    half_width: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "point", np.asarray(self.point, dtype=float).reshape(3))
+        object.__setattr__(self, "normal", unit_vector("Slab.normal", self.normal))
+        object.__setattr__(self, "half_width", float(self.half_width))
+
+    def _height(self, points: ArrayLike) -> FloatArray:
+        return (np.asarray(points, dtype=float) - self.point) @ self.normal
+
+    @property
+    def convex(self) -> bool:
+        return True
+
+    def distance(self, points: ArrayLike) -> FloatArray:
+        return np.abs(self._height(points)) - self.half_width
+
+    def _interval(self, lo: FloatArray, hi: FloatArray) -> FloatArray:
+        """Distance of the height interval ``[lo, hi]`` from the slab."""
+        return np.where((lo <= 0.0) & (hi >= 0.0), 0.0, np.minimum(np.abs(lo), np.abs(hi))) \
+            - self.half_width  # fmt: skip
+
+    def capsule_distance(
+        self,
+        a: ArrayLike,
+        b: ArrayLike,
+        radius: float,
+        *,
+        step: float = DEFAULT_STEP,
+        far: float = math.inf,
+    ) -> FloatArray:
+        ha, hb = self._height(a), self._height(b)
+        return self._interval(np.minimum(ha, hb), np.maximum(ha, hb)) - radius
+
+    def box_distance(
+        self,
+        centre: ArrayLike,
+        axes: ArrayLike,
+        half: ArrayLike,
+        *,
+        step: float = DEFAULT_STEP,
+        far: float = math.inf,
+    ) -> FloatArray:
+        reach = np.abs(np.asarray(axes, dtype=float) @ self.normal) @ np.asarray(half, dtype=float)
+        h = self._height(centre)
+        return self._interval(h - reach, h + reach)
+
+
+@dataclass(frozen=True)
+class Inflated(Solid):
+    """The points within ``by`` of another solid (its distance less ``by``)."""
+
+    name: str
+    solid: Solid
+    by: float
+
+    @property
+    def convex(self) -> bool:
+        return self.solid.convex
+
+    def distance(self, points: ArrayLike) -> FloatArray:
+        return self.solid.distance(points) - self.by
+
+    def capsule_distance(
+        self,
+        a: ArrayLike,
+        b: ArrayLike,
+        radius: float,
+        *,
+        step: float = DEFAULT_STEP,
+        far: float = math.inf,
+    ) -> FloatArray:
+        return self.solid.capsule_distance(a, b, radius, step=step, far=far + self.by) - self.by
+
+    def box_distance(
+        self,
+        centre: ArrayLike,
+        axes: ArrayLike,
+        half: ArrayLike,
+        *,
+        step: float = DEFAULT_STEP,
+        far: float = math.inf,
+    ) -> FloatArray:
+        return self.solid.box_distance(centre, axes, half, step=step, far=far + self.by) - self.by
+
+
+@dataclass(frozen=True)
+class Intersection(Solid):
+    """The points in every one of ``parts``; the distance of a point is the largest of the
+    parts' (a lower bound, exact except off an edge where two parts meet).
+
+    For a capsule near the solid (closer than ``far`` by the parts' own bounds) whose parts are
+    all convex, the largest of the parts' point distances, a convex function along the segment,
+    is minimized by golden-section search; boxes take the largest of the parts' box distances.
+    """
+
+    name: str
+    parts: Sequence[Solid]
+
+    @property
+    def convex(self) -> bool:
+        return all(p.convex for p in self.parts)
+
+    def distance(self, points: ArrayLike) -> FloatArray:
+        return np.max([p.distance(points) for p in self.parts], axis=0)
+
+    def capsule_distance(
+        self,
+        a: ArrayLike,
+        b: ArrayLike,
+        radius: float,
+        *,
+        step: float = DEFAULT_STEP,
+        far: float = math.inf,
+    ) -> FloatArray:
+        bound = np.max([p.capsule_distance(a, b, radius, step=step, far=far)
+                        for p in self.parts], axis=0)  # fmt: skip
+        rows = np.flatnonzero(bound < far)
+        if rows.size == 0 or not self.convex:
+            return bound
+        pa, pb = np.asarray(a, dtype=float)[rows], np.asarray(b, dtype=float)[rows]
+        out = bound.copy()
+        out[rows] = np.maximum(bound[rows], _golden_min(self.distance, pa, pb) - radius)
+        return out
+
+    def box_distance(
+        self,
+        centre: ArrayLike,
+        axes: ArrayLike,
+        half: ArrayLike,
+        *,
+        step: float = DEFAULT_STEP,
+        far: float = math.inf,
+    ) -> FloatArray:
+        return np.max([p.box_distance(centre, axes, half, step=step, far=far)
+                       for p in self.parts], axis=0)  # fmt: skip
+
+
+def _golden_min(
+    f: Callable[[FloatArray], FloatArray], a: FloatArray, b: FloatArray, iterations: int = 40
+) -> FloatArray:
+    """Lower bound of the minimum of a convex 1-Lipschitz ``f`` on the segments ``a b``, (n,):
+    the golden-section search's best value less the length of its last bracket."""
+    d = b - a
+    length = np.linalg.norm(d, axis=-1)
+    ratio = (math.sqrt(5.0) - 1.0) / 2.0
+    lo, hi = np.zeros(len(a)), np.ones(len(a))
+    x1, x2 = hi - ratio, lo + ratio
+    f1, f2 = f(a + x1[:, None] * d), f(a + x2[:, None] * d)
+    for _ in range(iterations):
+        left = f1 <= f2
+        hi = np.where(left, x2, hi)
+        lo = np.where(left, lo, x1)
+        x1n = np.where(left, hi - ratio * (hi - lo), x2)
+        x2n = np.where(left, x1, lo + ratio * (hi - lo))
+        new = np.where(left, x1n, x2n)
+        fn = f(a + new[:, None] * d)
+        f1, f2 = np.where(left, fn, f2), np.where(left, f1, fn)
+        x1, x2 = x1n, x2n
+    ends = np.minimum(f(a), f(b))
+    return np.minimum(np.minimum(f1, f2), ends) - (hi - lo) * length
