@@ -101,29 +101,41 @@ def test_tilt_is_measured_where_defined(make_block, split):
 
 
 class _Floor:
-    """A part whose surface is the plane z = z0 (solid below)."""
+    """Bodies whose distance from the part is ``d3 - z0`` (1-Lipschitz in ``d3``), the holder's
+    ``contact`` more while on the surface."""
 
-    def __init__(self, z0: float) -> None:
-        self.z0 = z0
+    def __init__(self, z0: float, contact: float = 0.0) -> None:
+        from pipescan.kinematics import Design
 
-    def clearance(self, points):
-        return np.asarray(points)[..., 2] - self.z0
+        self.z0, self.contact = z0, contact
+        self.design = Design()
+        self.holder, self.link_radius = (0.03, 0.02, 0.04), (0.02, 0.02, 0.02)
+
+    def distances(self, q, *, on_surface=None, side=None):
+        d = np.repeat((np.asarray(q)[:, 2] - self.z0)[:, None], 4, axis=1)
+        d[:, 3] += self.contact * np.asarray(on_surface, dtype=float)
+        return d
 
 
-def test_clearance_only_on_joint_space_moves(make_block):
-    x = np.zeros((30, 4))
-    x[:, 2] = 0.1
-    x[5, 2] = -0.02  # inside, joint-space segment 0
-    x[15, 2] = -0.5  # deeper, but on the Cartesian segment 1: not measured
-    x[25, 2] = -0.01  # inside, joint-space segment 2
+def test_clearance_on_every_sample_of_every_body(make_block, split):
+    q = np.zeros((30, 4))
+    q[:, 2] = 0.1 + 0.001 * np.arange(30)
+    q[5, 2] = -0.02  # inside, joint-space segment 0
+    q[15, 2] = -0.5  # deeper, on the Cartesian segment 1: measured too (every sample)
+    q[25, 2] = 0.003  # nearer than the 5 mm asked, joint-space segment 2
     seg = np.repeat([0, 1, 2], 10)
-    block = make_block(30, x=x, segments=tuple(seg), kinds=("approach", "sweep", "retract"))
-    check = _feed(ClearanceCheck(_Floor(0.0)), [block])
-    assert check.min_clearance_m == pytest.approx(-0.02)
-    assert [(v.segment, v.t, v.value) for v in check.violations()] == [
-        (0, pytest.approx(5 * TS), pytest.approx(-0.02)),
-        (2, pytest.approx(25 * TS), pytest.approx(-0.01)),
-    ]
+    block = make_block(30, q=q, segments=tuple(seg), kinds=("approach", "sweep", "retract"))
+    check = _feed(ClearanceCheck(_Floor(0.0, contact=0.7), 0.005), [block])
+    assert check.min_clearance_m == {"link1": pytest.approx(-0.5), "link2": pytest.approx(-0.5),
+                                     "link3": pytest.approx(-0.5), "holder": pytest.approx(-0.02)}
+    holder = [(v.segment, v.t, v.value) for v in check.violations() if "holder" in v.message]
+    assert holder == [(0, pytest.approx(5 * TS), pytest.approx(-0.02)),
+                      (2, pytest.approx(25 * TS), pytest.approx(0.003))]  # fmt: skip
+    assert len(check.violations()) == 3 * 3 + 2
+    # fed in pieces, the same
+    pieces = _feed(ClearanceCheck(_Floor(0.0, contact=0.7), 0.005), split(block, [7, 13, 10]))
+    assert pieces.min_clearance_m == check.min_clearance_m
+    assert pieces.violations() == check.violations()
 
 
 def test_spacing_violation_from_a_typed_summary():
@@ -147,7 +159,7 @@ def test_whole_report_is_the_same_however_the_blocks_are_cut(make_block, split):
     spec = ChecksSpec(tilt_limit_deg=4.0)
 
     def report(sizes):
-        run = PlanChecks(m, spec, TS, _Floor(-0.1))
+        run = PlanChecks(m, spec, TS, _Floor(-0.1))  # type: ignore[arg-type]
         for b in split(block, sizes):
             run.update(b, MOTIONS)
         return run.report(duration=n * TS, segments=3, path_length=1.0,

@@ -219,33 +219,15 @@ def test_joint_acceleration_and_jerk_limits_flagged_at_worst_sample(check, key, 
             assert v.limit == cap and v.value > cap and v.joint == "theta1"
 
 
-def test_a_home_posture_inside_the_pipe_is_flagged_as_a_clearance_violation():
-    """Home leaning in by 0.2 rad parks the probe at rho = a1 - 0.3 sin(0.2) - 0.15 = 0.240 m
-    (radius 0.241 m with zk), inside the 0.30 m pipe: the approach and retract moves are
-    flagged, at their worst sample."""
+def test_a_home_posture_inside_the_pipe_is_refused_as_bad_input():
+    """Home leaning in by 0.2 rad parks the probe at rho = a1 - 0.3 sin(0.2) - 0.15 = 0.240 m,
+    inside the 0.30 m pipe: no plan, the one-line error names motion.home."""
+    from pipescan.errors import ConfigError
     from pipescan.io.config import config_from_dict
-    from pipescan.planning.planner import plan_scan
 
-    cfg = config_from_dict(
-        {
-            "weld": {"type": "circumferential"},
-            "scan": {"pattern": "simple", "span": 0.3, "start_angle": 1.0, "offset": 0.01},
-            "motion": {"home": [0.0, math.pi + 0.2, 0.30, -0.2], "sample_time": 0.01},
-        }
-    )
-    plan = plan_scan(cfg)
-    tr = plan.trajectory
-    hits = [v for v in plan.report.violations if v.check == "clearance"]
-    assert hits and not plan.report.ok
-    kinds = {tr.kinds[v.segment] for v in hits}
-    assert kinds == {SegmentKind.APPROACH, SegmentKind.RETRACT}
-    for v in hits:
-        k = int(np.argmin(np.abs(tr.t - v.t)))
-        r = math.hypot(tr.x[k, 0], tr.x[k, 1])
-        assert v.value == pytest.approx(r - 0.30, abs=1e-12)  # the test's own pipe distance
-        assert v.value < -0.05
-    parked = math.hypot(0.45 - 0.30 * math.sin(0.2) - 0.15, 0.02)  # rho and zk = 0.02
-    assert plan.report.min_transit_clearance_m == pytest.approx(parked - 0.30, abs=1e-9)
+    with pytest.raises(ConfigError, match=r"^motion\.home = \[.*\]: puts \w+ [\d.]+ mm inside"):
+        config_from_dict({"weld": {"type": "circumferential"},
+                          "motion": {"home": [0.0, math.pi + 0.2, 0.30, -0.2]}})  # fmt: skip
 
 
 def test_default_plans_keep_clear_of_the_pipes():
@@ -256,6 +238,6 @@ def test_default_plans_keep_clear_of_the_pipes():
         plan = plan_scan(config_from_dict({"weld": {"type": weld}, "scan": {"span": 1.0},
                                            "motion": {"sample_time": 0.02}}))  # fmt: skip
         assert plan.report.ok, plan.report.violations
-        # the moves end at the stand-off pose, 20 mm off the surface (the last sample of a
-        # move falls just before its end)
-        assert 0.02 - 1e-9 <= plan.report.min_transit_clearance_m < 0.021
+        clear = plan.report.clearance_m
+        assert clear is not None and set(clear) == {"link1", "link2", "link3", "holder"}
+        assert all(v is not None and v >= 0.005 for v in clear.values()), clear

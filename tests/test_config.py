@@ -270,7 +270,8 @@ def _cfg(**tables):
 DICT_CATALOGUE = [
     ("not a table of tables", ["weld"], r"^the config must be a table of tables, got \['weld'\]$"),
     ("unknown table", _cfg(prob={}),
-     r"^prob: unknown key \(valid: design, limits, weld, part, probe, scan, motion, checks\)$"),
+     r"^prob: unknown key \(valid: design, limits, weld, part, probe, scan, motion, checks, "
+     r"bodies\)$"),
     ("unknown key", _cfg(motion={"sped": 1}),
      r"^motion\.sped: unknown key \(valid: speed, acceleration, jerk, sample_time, home, "
      r"remount_time\)$"),
@@ -280,7 +281,8 @@ DICT_CATALOGUE = [
      r"sweep_geometry\)$"),
     ("unknown checks key", _cfg(checks={"min_d2": 1}),
      r"^checks\.min_d2: unknown key \(valid: min_d3, min_rho, tilt_limit_deg, "
-     r"max_spacing_error, min_overlap, min_volume_coverage, max_skew_error_deg\)$"),
+     r"max_spacing_error, min_overlap, min_volume_coverage, max_skew_error_deg, "
+     r"min_clearance\)$"),
     ("table not a table", _cfg(scan=[1, 2]), r"^scan = \[1, 2\]: must be a table$"),
     ("a huge unknown key", _cfg(scan={"x" * 10**5: 1}), r"^scan\.x{35}\[\.\.\.\]: unknown key"),
     ("a huge unknown table", _cfg(**{"t" * 10**5: {}}), r"^t{35}\[\.\.\.\]: unknown key"),
@@ -360,7 +362,7 @@ def test_config_error_key_and_index():
 
 def test_ints_are_numbers_and_become_floats():
     cfg = config_from_dict(
-        {"weld": {"type": "branch", "r2": 1}, "design": {"a1": 1}, "scan": {"offset": 0},
+        {"weld": {"type": "branch", "r2": 1, "z0k": -2}, "design": {"a1": 1}, "scan": {"offset": 0},
          "limits": {"jerk": [8, 15, 3, 20]}, "motion": {"speed": 1, "home": [0, 3, 0.3, 0]}}
     )  # fmt: skip
     assert type(cfg.manipulator.design.a1) is float and cfg.manipulator.design.a1 == 1.0

@@ -92,7 +92,7 @@ def test_part_and_probe_from_the_file_integers_accepted():
     assert cfg.tables["probe"]["skew_deg"] == 90.0 and cfg.tables["scan"]["offset"] == "auto"
     assert cfg.tables["scan"]["sweep_geometry"] == "paper"
     assert list(cfg.tables) == ["design", "limits", "weld", "part", "probe", "scan", "motion",
-                                "checks"]  # fmt: skip
+                                "checks", "bodies"]  # fmt: skip
 
 
 def test_one_angle_and_auto_skew_are_the_defaults():

@@ -144,6 +144,15 @@ def test_planning_errors_name_the_file_keys():
     assert str(err) == "x unreachable; a smaller design.zk (motion.home)"
 
 
+def _arm(cfg, plan):
+    from pipescan.planning.arm_clearance import ArmClearance
+
+    mounts = {s.side: s.mount_deg for s in plan.coverage.sides}
+    return ArmClearance.build(cfg.manipulator.design, cfg.weld, cfg.part, cfg.probe, cfg.bodies,
+                              mounts_deg=mounts, min_clearance=cfg.checks.min_clearance,
+                              standoff=cfg.motion.standoff)  # fmt: skip
+
+
 def test_check_trajectory_on_an_in_memory_trajectory_gives_the_plans_report():
     """The in-memory entry point of the checks reports what the streamed checks reported."""
     from pipescan.planning.checks import check_trajectory
@@ -154,6 +163,6 @@ def test_check_trajectory_on_an_in_memory_trajectory_gives_the_plans_report():
     report = check_trajectory(
         plan.trajectory, cfg.manipulator, cfg.checks, path_length=plan.path.length,
         spacing=spacing_summary(plan.path, cfg.scan.method.value), inputs=cfg.tables,
-        part=cfg.weld, coverage=plan.coverage,
+        clearance=_arm(cfg, plan), coverage=plan.coverage,
     )  # fmt: skip
     assert report.to_dict() == plan.report.to_dict()

@@ -7,7 +7,9 @@ the beam (of the side's mount: from ``index_to_front`` ahead of the index point 
 ``holder_width`` across it. The solids: the weld's pipes and cap (``Weld.solids``) and the
 clamp ring, a band ``clamp_ring[0]`` thick and ``clamp_ring[1]`` wide around the clamped pipe at
 ``Z = 0``. Link 1 is fixed to the ring and starts where it leaves it, so it is not measured
-against the ring. While the probe is on the surface the box's lowest ``contact_height`` is
+against the ring. While the probe is on the surface, or within the stand-off of it (the
+touch-down's reach, where the transducer point is no farther than ``standoff`` from the part),
+the box's lowest ``contact_height`` (the wedge, which the gimbal sets flat on the part) is
 exempt.
 """
 
@@ -60,6 +62,7 @@ class ArmClearance:
     contact_height: float
     mounts_deg: tuple[float, ...]
     far: float = math.inf
+    standoff: float = 0.0
 
     @classmethod
     def build(
@@ -72,10 +75,12 @@ class ArmClearance:
         *,
         mounts_deg: Mapping[str, float] | None = None,
         min_clearance: float = 0.0,
+        standoff: float = 0.0,
     ) -> ArmClearance:
         """The bodies of ``design`` against ``weld``'s solids (its cap from ``part``).
 
-        ``mounts_deg`` maps a side's word to the probe's mount there (0 where not given).
+        ``mounts_deg`` maps a side's word to the probe's mount there (0 where not given);
+        ``standoff`` [m] is how far off the surface the wedge stays exempt.
         """
         radius = weld.clamped_radius
         thickness, width = bodies.clamp_ring
@@ -95,6 +100,7 @@ class ArmClearance:
             contact_height=bodies.contact_height,
             mounts_deg=tuple(float(mounts.get(s.value, 0.0)) for s in SIDE_CODES),
             far=min_clearance + NEAR_BAND,
+            standoff=float(standoff),
         )
 
     def _box(
@@ -125,7 +131,8 @@ class ArmClearance:
         q : array_like, shape (n, 4)
             Joint configurations [rad, rad, m, rad].
         on_surface : array_like of bool, shape (n,), optional
-            Where the probe is on the surface (its contact layer exempt); nowhere by default.
+            Where the probe is on the surface (its contact layer exempt); elsewhere it is exempt
+            only within ``standoff`` of the part. Nowhere by default.
         side : array_like of int, shape (n,), optional
             Side code of each configuration (for the probe's mount); code 0 by default.
 
@@ -150,6 +157,10 @@ class ArmClearance:
     ) -> FloatArray:
         n = qa.shape[0]
         out = np.full((n, 4), np.inf)
+        if self.standoff > 0.0:  # within the stand-off of the part: the wedge exempt too
+            point = transducer_frame(self.design, qa)[0]
+            gap = np.min([s.distance(point) for s in self.solids], axis=0)
+            surf = surf | (gap <= self.standoff * (1.0 + 1e-6))
         seg = link_segments(self.design, qa, r0=self.link1_start)
         for i, r in enumerate(self.link_radius):
             a, b = seg[:, i, 0], seg[:, i, 1]

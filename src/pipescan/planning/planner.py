@@ -178,7 +178,8 @@ def _run(
         arm = ArmClearance.build(manipulator.design, config.weld, config.part, config.probe,
                                  config.bodies, mounts_deg={s.side: s.mount_deg
                                                             for s in coverage.sides},
-                                 min_clearance=config.checks.min_clearance)  # fmt: skip
+                                 min_clearance=config.checks.min_clearance,
+                                 standoff=config.motion.standoff)  # fmt: skip
         checks = PlanChecks(manipulator, config.checks, config.motion.sample_time, arm)
         guard = TransitGuard(manipulator, arm, config.checks.min_clearance)
         if remounts is None:  # a remount where the probe's mount changes between sides

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import abc
 import math
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -18,7 +19,10 @@ FloatArray = NDArray[np.float64]
 DEFAULT_STEP = 0.002
 
 #: Rows of a body sampled at once (bounds the memory of the sampled distances).
-_CHUNK = 4096
+_CHUNK = 1024
+
+#: Samples of the first, coarse pass along a segment.
+_COARSE = 17
 
 # The box's twelve edges as pairs of vertex indices; vertex k has signs (bit 0, 1, 2) of k.
 _EDGES = np.array([(k, k | (1 << a)) for a in range(3) for k in range(8) if not k & (1 << a)])
@@ -119,15 +123,10 @@ class Solid(abc.ABC):
         near = np.flatnonzero(bound < far)
         if near.size == 0:
             return bound
-        m = max(2, int(math.ceil(float(length[near].max()) / step)) + 1)
-        t = np.linspace(0.0, 1.0, m)
         out = bound.copy()
         for lo in range(0, near.size, _CHUNK):
             rows = near[lo : lo + _CHUNK]
-            d = pb[rows] - pa[rows]
-            pts = pa[rows, None, :] + t[None, :, None] * d[:, None, :]
-            gap = length[rows] / (m - 1)
-            out[rows] = self.distance(pts).min(axis=1) - 0.5 * gap - radius
+            out[rows] = _sampled_segment(self.distance, pa[rows], pb[rows], step) - radius
         return out
 
     def box_distance(
@@ -171,6 +170,34 @@ class Solid(abc.ABC):
             pts = c[rows, None, :] + np.einsum("ki,nij->nkj", local, ax[rows])
             out[rows] = self.distance(pts).min(axis=1) - gap
         return out
+
+
+def _sampled_segment(
+    f: Callable[[ArrayLike], FloatArray], a: FloatArray, b: FloatArray, step: float
+) -> FloatArray:
+    """Lower bound of the minimum of a 1-Lipschitz ``f`` on the segments ``a b``, shape (n,).
+
+    ``f`` is sampled at :data:`_COARSE` points (each bounds the stretch within half a spacing
+    by its value less that half spacing), then around each of the three best samples at
+    spacing ``step``; the bound is the smallest over the stretches of the best bound of each.
+    """
+    n, d = a.shape[0], b - a
+    length = np.linalg.norm(d, axis=-1)
+    t = np.linspace(0.0, 1.0, _COARSE)
+    coarse = f(a[:, None, :] + t[None, :, None] * d[:, None, :])  # (n, C)
+    cell = length / (_COARSE - 1)
+    bounds = coarse - 0.5 * cell[:, None]
+    m = max(2, int(math.ceil(float(cell.max()) / step)) + 1)
+    u = np.linspace(-1.0, 1.0, 2 * m - 1) / (_COARSE - 1)  # two cells around a sample
+    best = np.argsort(coarse, axis=1)[:, :3]
+    rows = np.arange(n)
+    for k in range(best.shape[1]):
+        j = best[:, k]
+        tt = np.clip(t[j][:, None] + u[None, :], 0.0, 1.0)
+        fine = f(a[:, None, :] + tt[..., None] * d[:, None, :]).min(axis=1)
+        fine_bound = fine - 0.5 * length / ((_COARSE - 1) * (m - 1))
+        bounds[rows, j] = np.maximum(bounds[rows, j], fine_bound)  # its cell, refined
+    return bounds.min(axis=1)
 
 
 def _face_grid(half: FloatArray, step: float) -> tuple[FloatArray, float]:

@@ -256,11 +256,15 @@ class Intersection(Solid):
         bound = np.max([p.capsule_distance(a, b, radius, step=step, far=far)
                         for p in self.parts], axis=0)  # fmt: skip
         rows = np.flatnonzero(bound < far)
-        if rows.size == 0 or not self.convex:
+        if rows.size == 0:
             return bound
         pa, pb = np.asarray(a, dtype=float)[rows], np.asarray(b, dtype=float)[rows]
         out = bound.copy()
-        out[rows] = np.maximum(bound[rows], _golden_min(self.distance, pa, pb) - radius)
+        if self.convex:
+            found = _golden_min(self.distance, pa, pb) - radius
+        else:  # sampled along the segment (the base class's bound)
+            found = Solid.capsule_distance(self, pa, pb, radius, step=step)
+        out[rows] = np.maximum(bound[rows], found)
         return out
 
     def box_distance(
@@ -272,8 +276,15 @@ class Intersection(Solid):
         step: float = DEFAULT_STEP,
         far: float = math.inf,
     ) -> FloatArray:
-        return np.max([p.box_distance(centre, axes, half, step=step, far=far)
-                       for p in self.parts], axis=0)  # fmt: skip
+        bound = np.max([p.box_distance(centre, axes, half, step=step, far=far)
+                        for p in self.parts], axis=0)  # fmt: skip
+        rows = np.flatnonzero(bound < far)
+        if rows.size == 0 or self.convex:
+            return bound
+        c, ax = np.asarray(centre, dtype=float)[rows], np.asarray(axes, dtype=float)[rows]
+        out = bound.copy()  # not convex: sampled on the faces (the base class's bound)
+        out[rows] = np.maximum(bound[rows], Solid.box_distance(self, c, ax, half, step=step))
+        return out
 
 
 def _golden_min(

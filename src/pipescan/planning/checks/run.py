@@ -35,7 +35,7 @@ class PlanChecks:
     sample_time : float
         ``T_S`` [s] (for the jerk).
     clearance : ArmClearance, optional
-        The arm's bodies and the part's solids: every body must stay ``checks.min_clearance``
+        The arm's bodies and the part's solids: every body must stay ``ChecksSpec.min_clearance``
         off the part on every sample (check ``clearance``); without it that check is skipped.
     """
 
