@@ -126,8 +126,12 @@ def test_clearance_on_every_sample_of_every_body(make_block, split):
     seg = np.repeat([0, 1, 2], 10)
     block = make_block(30, q=q, segments=tuple(seg), kinds=("approach", "sweep", "retract"))
     check = _feed(ClearanceCheck(_Floor(0.0, contact=0.7), 0.005), [block])
-    assert check.min_clearance_m == {"link1": pytest.approx(-0.5), "link2": pytest.approx(-0.5),
-                                     "link3": pytest.approx(-0.5), "holder": pytest.approx(-0.02)}
+    assert check.min_clearance_m == {
+        "link1": pytest.approx(-0.5),
+        "link2": pytest.approx(-0.5),
+        "link3": pytest.approx(-0.5),
+        "holder": pytest.approx(-0.02),
+    }
     holder = [(v.segment, v.t, v.value) for v in check.violations() if "holder" in v.message]
     assert holder == [(0, pytest.approx(5 * TS), pytest.approx(-0.02)),
                       (2, pytest.approx(25 * TS), pytest.approx(0.003))]  # fmt: skip

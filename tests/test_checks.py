@@ -11,7 +11,6 @@ import pytest
 from pipescan.io.config import config_from_dict
 from pipescan.planning.checks import REPORT_SCHEMA, Violation, jsonable
 from pipescan.planning.planner import plan_scan
-from pipescan.planning.segments import SegmentKind
 
 #: Explicit scan lengths (the scan keys default to "auto", which the path builder refuses).
 LENGTHS = {"offset": 0.01, "sweep_length": 0.10, "spacing": 0.03}

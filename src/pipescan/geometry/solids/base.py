@@ -178,8 +178,8 @@ def _sampled_segment(
     """Lower bound of the minimum of a 1-Lipschitz ``f`` on the segments ``a b``, shape (n,).
 
     ``f`` is sampled at :data:`_COARSE` points (each bounds the stretch within half a spacing
-    by its value less that half spacing), then around each of the three best samples at
-    spacing ``step``; the bound is the smallest over the stretches of the best bound of each.
+    by its value less that half spacing); the stretch of the lowest bound is sampled again at
+    spacing ``step`` (its bound the finer one), until the lowest bound is a fine one.
     """
     n, d = a.shape[0], b - a
     length = np.linalg.norm(d, axis=-1)
@@ -188,15 +188,20 @@ def _sampled_segment(
     cell = length / (_COARSE - 1)
     bounds = coarse - 0.5 * cell[:, None]
     m = max(2, int(math.ceil(float(cell.max()) / step)) + 1)
-    u = np.linspace(-1.0, 1.0, 2 * m - 1) / (_COARSE - 1)  # two cells around a sample
-    best = np.argsort(coarse, axis=1)[:, :3]
+    u = np.linspace(-0.5, 0.5, m) / (_COARSE - 1)  # the stretch around a sample
+    refined = np.zeros(bounds.shape, dtype=bool)
     rows = np.arange(n)
-    for k in range(best.shape[1]):
-        j = best[:, k]
-        tt = np.clip(t[j][:, None] + u[None, :], 0.0, 1.0)
-        fine = f(a[:, None, :] + tt[..., None] * d[:, None, :]).min(axis=1)
-        fine_bound = fine - 0.5 * length / ((_COARSE - 1) * (m - 1))
-        bounds[rows, j] = np.maximum(bounds[rows, j], fine_bound)  # its cell, refined
+    for _ in range(_COARSE):  # refine the stretch of the lowest bound until it is a refined one
+        j = np.argmin(bounds, axis=1)
+        todo = np.flatnonzero(~refined[rows, j])
+        if todo.size == 0:
+            break
+        jt = j[todo]
+        tt = np.clip(t[jt][:, None] + u[None, :], 0.0, 1.0)
+        fine = f(a[todo, None, :] + tt[..., None] * d[todo, None, :]).min(axis=1)
+        fine_bound = fine - 0.5 * length[todo] / ((_COARSE - 1) * (m - 1))
+        bounds[todo, jt] = np.maximum(bounds[todo, jt], fine_bound)
+        refined[todo, jt] = True
     return bounds.min(axis=1)
 
 

@@ -1,0 +1,221 @@
+"""Clearance of the whole arm: solids, bodies, the check, re-planned transits, refused arms."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from pipescan.errors import ConfigError
+from pipescan.geometry.solids import Cylinder, HalfSpace, Intersection, Slab, SolidTorus
+from pipescan.geometry.welds import CircumferentialWeld
+from pipescan.kinematics import Manipulator
+from pipescan.kinematics.bodies import link_segments, transducer_frame
+from pipescan.kinematics.chain import chain_transforms
+from pipescan.planning.arm_clearance import ArmClearance
+from pipescan.planning.bodies_spec import BodiesSpec
+from pipescan.planning.coverage.part import PartSpec, ProbeSpec
+from pipescan.planning.profile import joint_move
+from pipescan.planning.transit import TransitGuard, clear_transit
+
+coord = st.floats(-0.6, 0.6)
+point = st.tuples(coord, coord, coord).map(np.array)
+
+
+def _fine(a, b, n=20001):
+    t = np.linspace(0.0, 1.0, n)[:, None]
+    return a + t * (b - a)
+
+
+# --- solids: closed forms against fine sampling -------------------------------------------------
+@settings(max_examples=40, deadline=None)
+@given(point, point, st.floats(0.005, 0.05), st.tuples(coord, coord, st.floats(0.2, 1.0)))
+def test_capsule_against_a_cylinder_is_the_segment_distance_to_the_axis(a, b, r, axis):
+    cyl = Cylinder("pipe", 0.3, np.array([0.05, -0.02, 0.1]), np.array(axis))
+    u = cyl.axis
+    pts = _fine(a, b) - cyl.origin
+    perp = pts - (pts @ u)[:, None] * u
+    ref = np.linalg.norm(perp, axis=1).min() - 0.3 - r
+    got = float(cyl.capsule_distance(a[None], b[None], r)[0])
+    assert ref - 1e-4 <= got <= ref + 1e-12  # the sampled reference is never below the truth
+
+
+def _box_points(centre, axes, half, n=41):
+    g = np.linspace(-1.0, 1.0, n)
+    out = []
+    for i in range(3):
+        j, k = [m for m in range(3) if m != i]
+        u, v = np.meshgrid(g, g, indexing="ij")
+        for s in (-1.0, 1.0):
+            local = np.zeros(u.shape + (3,))
+            local[..., i], local[..., j], local[..., k] = s, u, v
+            out.append((local * half).reshape(-1, 3) @ axes + centre)
+    return np.concatenate(out)
+
+
+@settings(max_examples=25, deadline=None)
+@given(point, st.floats(0, 2 * math.pi), st.floats(0, math.pi), st.floats(0, 2 * math.pi))
+def test_box_against_a_cylinder_slab_and_half_space_as_dense_face_sampling(c, a1, a2, a3):
+    def rz(t):
+        c, s_ = math.cos(t), math.sin(t)
+        return np.array([[c, -s_, 0], [s_, c, 0], [0, 0, 1]])
+
+    def ry(t):
+        c, s_ = math.cos(t), math.sin(t)
+        return np.array([[c, 0, s_], [0, 1, 0], [-s_, 0, c]])
+
+    axes = (rz(a1) @ ry(a2) @ rz(a3)).T  # rows: the box axes
+    half = np.array([0.02, 0.015, 0.01])
+    pts = _box_points(c, axes, half)
+    cyl = Cylinder("pipe", 0.2, np.zeros(3), np.array([0.0, 1.0, 0.0]))
+    n = np.array([0.3, -0.4, 0.866])
+    n = n / np.linalg.norm(n)
+    for solid in (cyl, HalfSpace("h", np.array([0.1, 0, 0]), n),
+                  Slab("s", np.array([0, 0, 0.05]), n, 0.03)):  # fmt: skip
+        ref = float(solid.distance(pts).min())
+        got = float(solid.box_distance(c[None], axes[None], half)[0])
+        if ref > 0.0:  # outside: exact (dense sampling is within 1e-3 of the true minimum)
+            assert ref - 1e-3 <= got <= ref + 1e-12, solid.name
+        else:
+            assert got <= 1e-12, solid.name
+
+
+@settings(max_examples=30, deadline=None)
+@given(point, point)
+def test_finite_ring_and_torus_are_lower_bounds_close_to_the_truth(a, b):
+    """A ring (cylinder and slab) and a torus: never above the exact point distances of a fine
+    polyline, at most a few mm below (the ring's edge, the torus's sampling)."""
+    ring = Intersection(
+        "ring", (Cylinder("c", 0.33), Slab("s", np.zeros(3), np.array([0, 0, 1.0]), 0.04))
+    )
+    pts = _fine(a, b)
+    rho, z = np.hypot(pts[:, 0], pts[:, 1]), np.abs(pts[:, 2])
+    out_r, out_z = np.maximum(rho - 0.33, 0), np.maximum(z - 0.04, 0)
+    exact = np.where((out_r > 0) | (out_z > 0), np.hypot(out_r, out_z),
+                     np.maximum(rho - 0.33, z - 0.04)).min()  # fmt: skip
+    got = float(ring.capsule_distance(a[None], b[None], 0.01)[0]) + 0.01
+    assert got <= exact + 1e-9
+    assert got >= exact - max(0.3 * max(exact, 0.0), 1e-4)  # only the rim's corner is rounded down
+    torus = SolidTorus("t", np.array([0.45, 0, -0.3]), np.array([-1.0, 0, 0]),
+                       np.array([0, 0, -1.0]), np.array([0, 1.0, 0]), 0.45, 0.3)  # fmt: skip
+    q = pts - torus.centre
+    ref = (np.hypot(np.hypot(q @ torus.e1, q @ torus.e2) - 0.45, q @ torus.e3) - 0.3).min()
+    got = float(torus.capsule_distance(a[None], b[None], 0.0)[0])
+    assert ref - 0.003 <= got <= ref + 1e-9
+
+
+# --- the arm's bodies --------------------------------------------------------------------------
+def test_link_segments_and_transducer_frame_follow_the_chain():
+    m = Manipulator.default()
+    q = np.random.default_rng(3).uniform([-3, 1.5, 0.1, -2], [3, 4.5, 0.9, 2], (7, 2, 4))
+    frames = chain_transforms(m.design, q)  # the 4x4 chain, an independent derivation
+    seg = link_segments(m.design, q, r0=0.33)
+    np.testing.assert_allclose(seg[..., 0, 1, :], frames[..., 1, :3, 3], atol=1e-14)  # joint 2
+    np.testing.assert_allclose(seg[..., 1, 1, :], frames[..., 3, :3, 3], atol=1e-14)  # joint 4
+    a4_end = frames[..., 3, :3, 3] + m.design.a4 * frames[..., 4, :3, 0]
+    np.testing.assert_allclose(seg[..., 2, 1, :], a4_end, atol=1e-14)
+    np.testing.assert_allclose(np.linalg.norm(seg[..., 0, 0, :], axis=-1), 0.33, atol=1e-14)
+    p, axes = transducer_frame(m.design, q)
+    np.testing.assert_allclose(p, frames[..., -1, :3, 3], atol=1e-14)
+    np.testing.assert_allclose(np.swapaxes(axes, -1, -2), frames[..., -1, :3, :3], atol=1e-14)
+
+
+def test_slide_clearance_on_a_girth_weld_is_the_segment_distance_to_the_axis_less_the_radii():
+    m = Manipulator.default()
+    weld = CircumferentialWeld(radius=0.3, z_weld=-0.3)
+    bodies = BodiesSpec(link_radius=(0.02, 0.018, 0.012))
+    pipe = weld.solids()[0]
+    rng = np.random.default_rng(5)
+    q = rng.uniform([-3, 2.6, 0.1, -2], [3, 3.6, 0.9, 2], (50, 4))
+    seg = link_segments(m.design, q)
+    got = pipe.capsule_distance(seg[:, 1, 0], seg[:, 1, 1], 0.018)
+    ref = [np.hypot(*_fine(a, b)[:, :2].T).min() - 0.3 - 0.018 for a, b in seg[:, 1]]
+    np.testing.assert_allclose(got, ref, atol=1e-6)
+    arm = ArmClearance.build(m.design, weld, PartSpec(cap_height=0.0), ProbeSpec(), bodies)
+    # the arm's link-2 column is that distance wherever the pipe is the nearest solid
+    ring = [float(arm.ring.capsule_distance(a[None], b[None], 0.018)[0]) for a, b in seg[:, 1]]
+    d, ref = arm.distances(q)[:, 1], np.minimum(got, ring)
+    near = ref < 0.05  # exact there; farther off, lower bounds
+    assert near.sum() > 10 and np.all(d <= ref + 1e-9)
+    np.testing.assert_allclose(d[near], ref[near], atol=1e-9)
+
+
+# --- plans ---------------------------------------------------------------------------------------
+def _tee(**tables):
+    from pipescan.io.config import config_from_dict
+
+    data = {"weld": {"type": "branch"}, "motion": {"sample_time": 0.02},
+            "scan": {"sides": ["run"], "start_angle": 1.3, "span": 0.5}}  # fmt: skip
+    for k, v in tables.items():
+        data.setdefault(k, {}).update(v)
+    return config_from_dict(data)
+
+
+def test_the_default_tee_passes_with_every_body_clear():
+    from pipescan.planning.planner import plan_scan
+
+    plan = plan_scan(_tee())
+    assert plan.report.ok, [v.message for v in plan.report.violations]
+    clear = plan.report.clearance_m
+    assert clear is not None and min(clear.values()) >= 0.005  # type: ignore[type-var]
+    assert plan.report.to_dict()["clearance_m"] == clear
+
+
+def test_a_thick_slide_hits_the_branch_pipe_and_fails_with_clearance():
+    from pipescan.planning.planner import plan_scan
+
+    plan = plan_scan(_tee(bodies={"link_radius": [0.025, 0.03, 0.012]}))
+    hits = [v for v in plan.report.violations if v.check == "clearance"]
+    assert hits and not plan.report.ok
+    assert all("link2" in v.message for v in hits)
+    assert plan.report.clearance_m["link2"] < 0.0  # type: ignore[index]
+
+
+def test_a_retract_through_the_pipe_is_lifted_along_the_normal_first():
+    m = Manipulator.default()
+    weld = CircumferentialWeld(radius=0.3, z_weld=-0.3)
+    arm = ArmClearance.build(m.design, weld, PartSpec(), ProbeSpec(), BodiesSpec(),
+                             min_clearance=0.005, standoff=0.02)  # fmt: skip
+    guard = TransitGuard(m, arm, 0.005)
+    lim = tuple(np.asarray(v, float) for v in (m.limits.velocity, m.limits.acceleration,
+                                                 m.limits.jerk))  # fmt: skip
+    q_standoff = np.asarray(m.inverse([0.32, 0.0, -0.3, math.pi], near=[0, 3.0, 0.3, 0.0]))
+    home = np.array([0.0, 3.5347374890075924, 0.2751538135675721, -1.9976385512465682])
+
+    def plain(a, b):
+        return [joint_move(a, b, *lim)]
+
+    assert not guard.clear(plain(q_standoff, home))  # the straight move passes too near
+    moves = clear_transit(plain, q_standoff, home, approach=False, guard=guard,
+                          normal=np.array([-1.0, 0.0, 0.0]), limits=lim)  # fmt: skip
+    assert len(moves) == 2 and guard.clear(moves)
+    np.testing.assert_allclose(moves[0].start, q_standoff)
+    np.testing.assert_allclose(moves[-1].target, home)
+    lifted = np.asarray(m.forward(moves[0].target))
+    assert lifted[0] > 0.32 + 0.02 and abs(lifted[1]) < 0.03 and abs(lifted[2] + 0.3) < 1e-9
+    t = np.linspace(0, moves[0].duration, 400)
+    assert arm.distances(moves[0].evaluate(t)[0]).min() >= 0.005
+
+
+def test_a1_inside_the_clamped_pipe_is_refused_with_one_line(tmp_path):
+    cfg = tmp_path / "small.toml"
+    cfg.write_text('[weld]\ntype = "circumferential"\nradius = 0.0845\n[design]\na1 = 0.05\n')
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, "-m", "pipescan", "plan", str(cfg), "-o", str(out)],
+                          capture_output=True, text=True)  # fmt: skip
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "design.a1 = 0.05" in lines[0] and "inside the pipe" in lines[0]
+    assert not out.exists()
+
+
+def test_a1_within_the_clamp_ring_and_a_home_inside_the_run_pipe_are_bad_input():
+    with pytest.raises(ConfigError, match=r"^design\.a1 = 0\.45: must exceed the clamped pipe"):
+        _tee(weld={"r1": 0.4, "r2": 0.5})
+    with pytest.raises(ConfigError, match=r"^motion\.home = .*: puts \w+ [\d.]+ mm inside"):
+        _tee(motion={"home": [0.0, math.pi, 0.75, 0.0]})
