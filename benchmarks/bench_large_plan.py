@@ -9,7 +9,10 @@ built-in default with ``weld.r1 = 0.5``, ``weld.r2 = 0.6``, ``design.a1 = 0.65``
   ``report.json`` in a staged output directory) and the process's peak RSS -- targets: at most
   600 MB, and at most 1.5x the next line;
 * the time ``numpy.savetxt`` (``fmt="%.12g"``) takes to write as many rows of 30 columns
-  (written in slices of 65536 rows, so that it needs no 1.6 GB array).
+  (written in slices of 65536 rows, so that it needs no 1.6 GB array);
+* the clearance check's share: the time spent in it (the check on every block, and the
+  transit moves' own tests) during the plan, and the plan again with the check switched off
+  (``--clearance-off`` skips the second plan run unless given ``--compare``).
 """
 
 from __future__ import annotations
@@ -53,9 +56,35 @@ def _peak_rss_mb() -> float:
     return int(hwm.split()[1]) / 1024.0
 
 
-def run_plan(config: Path, out: Path, binary: bool) -> None:
+def _time_clearance(off: bool) -> list[float]:
+    """Wrap the clearance check and the transits' tests: their time accumulates in the list;
+    ``off`` makes them no-ops (the plan without the check)."""
+    from pipescan.planning.checks.clearance import ClearanceCheck
+    from pipescan.planning.transit import TransitGuard
+
+    spent = [0.0]
+
+    def timed(fn, skip):  # type: ignore[no-untyped-def]
+        def wrapper(*a, **k):  # type: ignore[no-untyped-def]
+            if off:
+                return skip
+            t = time.perf_counter()
+            try:
+                return fn(*a, **k)
+            finally:
+                spent[0] += time.perf_counter() - t
+
+        return wrapper
+
+    ClearanceCheck.update = timed(ClearanceCheck.update, None)  # type: ignore[method-assign]
+    TransitGuard.clear = timed(TransitGuard.clear, True)  # type: ignore[method-assign]
+    return spent
+
+
+def run_plan(config: Path, out: Path, binary: bool, clearance_off: bool = False) -> None:
     from pipescan.cli import main
 
+    spent = _time_clearance(clearance_off)
     t0 = time.perf_counter()
     argv = ["plan", str(config), "--no-plots", "-o", str(out)] + (["--binary"] if binary else [])
     code = main(argv)
@@ -63,7 +92,8 @@ def run_plan(config: Path, out: Path, binary: bool) -> None:
     report = json.loads((out / "report.json").read_text())
     size = (out / "trajectory.csv").stat().st_size / 1e6
     print(json.dumps({"wall_s": wall, "rss_mb": _peak_rss_mb(), "exit": code,
-                      "samples": report["samples"], "csv_mb": size}), file=sys.stderr)  # fmt: skip
+                      "samples": report["samples"], "csv_mb": size,
+                      "clearance_s": spent[0]}), file=sys.stderr)  # fmt: skip
 
 
 def run_savetxt(rows: int, path: Path) -> None:
@@ -88,12 +118,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--binary", action="store_true", help="also write trajectory.h5")
     parser.add_argument("--sample-time", type=float, default=0.001)
+    parser.add_argument("--compare", action="store_true",
+                        help="also plan with the clearance check off, side by side")
     parser.add_argument("--child", nargs="+", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
         kind, *rest = args.child
         if kind == "plan":
-            run_plan(Path(rest[0]), Path(rest[1]), rest[2] == "1")
+            run_plan(Path(rest[0]), Path(rest[1]), rest[2] == "1", rest[3:] == ["off"])
         else:
             run_savetxt(int(rest[0]), Path(rest[1]))
         return
@@ -103,6 +135,8 @@ def main() -> None:
         binary = "1" if args.binary else "0"
         plan = _child("--child", "plan", str(cfg), str(Path(d) / "out"), binary)
         save = _child("--child", "savetxt", str(int(plan["samples"])), str(Path(d) / "s.csv"))
+        off = (_child("--child", "plan", str(cfg), str(Path(d) / "off"), binary, "off")
+               if args.compare else None)  # fmt: skip
     ratio = plan["wall_s"] / save["wall_s"]
     print(f"large plan: {int(plan['samples'])} samples x 30 columns, CSV {plan['csv_mb']:.0f} MB, "
           f"exit {int(plan['exit'])}{', with trajectory.h5' if args.binary else ''}")
@@ -113,6 +147,11 @@ def main() -> None:
           f"{save['rss_mb']:6.0f} MB")
     print(f"  plan / savetxt                        {ratio:8.2f}     target <= 1.5   "
           f"{'OK' if ratio <= 1.5 else 'MISSED'}")
+    share = plan["clearance_s"] / plan["wall_s"]
+    print(f"  clearance check (every sample)        {plan['clearance_s']:8.1f} s   "
+          f"{100 * share:5.1f} % of the plan")
+    if off is not None:
+        print(f"  the plan with the check off           {off['wall_s']:8.1f} s")
 
 
 if __name__ == "__main__":

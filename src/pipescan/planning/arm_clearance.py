@@ -166,7 +166,8 @@ class ArmClearance:
             a, b = seg[:, i, 0], seg[:, i, 1]
             obstacles = self.solids if i == 0 else (*self.solids, self.ring)
             for solid in obstacles:
-                d = solid.capsule_distance(a, b, r, far=self.far)
+                # refined only where it could be nearer than a solid measured before
+                d = solid.capsule_distance(a, b, r, far=np.minimum(self.far, out[:, i]))
                 out[:, i] = np.minimum(out[:, i], d)
         for mask, lift in ((surf, self.contact_height), (~surf, 0.0)):
             rows = np.flatnonzero(mask)
@@ -174,6 +175,7 @@ class ArmClearance:
                 continue
             centre, axes, half = self._box(qa[rows], lift, codes[rows])
             for solid in (*self.solids, self.ring):
-                d = solid.box_distance(centre, axes, half, far=self.far)
+                d = solid.box_distance(centre, axes, half,
+                                       far=np.minimum(self.far, out[rows, 3]))  # fmt: skip
                 out[rows, 3] = np.minimum(out[rows, 3], d)
         return out

@@ -99,7 +99,7 @@ class Solid(abc.ABC):
         radius: float,
         *,
         step: float = DEFAULT_STEP,
-        far: float = math.inf,
+        far: float | FloatArray = math.inf,
     ) -> FloatArray:
         """Smallest signed distance of capsules (a lower bound within ``step / 2``) [m].
 
@@ -110,7 +110,7 @@ class Solid(abc.ABC):
         radius : float [m]
         step : float [m]
             Spacing of the samples along a segment (solids without a closed form).
-        far : float [m]
+        far : float or ndarray, shape (n,) [m]
             A capsule whose bounding sphere is at least this far off is not sampled.
 
         Returns
@@ -136,7 +136,7 @@ class Solid(abc.ABC):
         half: ArrayLike,
         *,
         step: float = DEFAULT_STEP,
-        far: float = math.inf,
+        far: float | FloatArray = math.inf,
     ) -> FloatArray:
         """Smallest signed distance of boxes (a lower bound within ``step / sqrt 2``) [m].
 
@@ -149,7 +149,7 @@ class Solid(abc.ABC):
             Half sizes (the same for every row).
         step : float [m]
             Spacing of the grid on the faces (solids without a closed form).
-        far : float [m]
+        far : float or ndarray, shape (n,) [m]
             A box whose bounding sphere is at least this far off is not sampled.
 
         Returns

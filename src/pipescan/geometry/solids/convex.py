@@ -66,7 +66,7 @@ class Cylinder(Solid):
         radius: float,
         *,
         step: float = DEFAULT_STEP,
-        far: float = math.inf,
+        far: float | FloatArray = math.inf,
     ) -> FloatArray:
         (ax, ay), (bx, by) = self._plane(a), self._plane(b)
         return point_segment_2d(ax, ay, bx, by) - self.radius - radius
@@ -78,7 +78,7 @@ class Cylinder(Solid):
         half: ArrayLike,
         *,
         step: float = DEFAULT_STEP,
-        far: float = math.inf,
+        far: float | FloatArray = math.inf,
     ) -> FloatArray:
         x, y = self._plane(box_vertices(centre, axes, half))
         i, j = _EDGES[:, 0], _EDGES[:, 1]  # the twelve edges, projected across the axis
@@ -113,7 +113,7 @@ class HalfSpace(Solid):
         radius: float,
         *,
         step: float = DEFAULT_STEP,
-        far: float = math.inf,
+        far: float | FloatArray = math.inf,
     ) -> FloatArray:
         return np.minimum(self.distance(a), self.distance(b)) - radius
 
@@ -124,7 +124,7 @@ class HalfSpace(Solid):
         half: ArrayLike,
         *,
         step: float = DEFAULT_STEP,
-        far: float = math.inf,
+        far: float | FloatArray = math.inf,
     ) -> FloatArray:
         reach = np.abs(np.asarray(axes, dtype=float) @ self.normal) @ np.asarray(half, dtype=float)
         return self.distance(centre) - reach
@@ -167,7 +167,7 @@ class Slab(Solid):
         radius: float,
         *,
         step: float = DEFAULT_STEP,
-        far: float = math.inf,
+        far: float | FloatArray = math.inf,
     ) -> FloatArray:
         ha, hb = self._height(a), self._height(b)
         return self._interval(np.minimum(ha, hb), np.maximum(ha, hb)) - radius
@@ -179,7 +179,7 @@ class Slab(Solid):
         half: ArrayLike,
         *,
         step: float = DEFAULT_STEP,
-        far: float = math.inf,
+        far: float | FloatArray = math.inf,
     ) -> FloatArray:
         reach = np.abs(np.asarray(axes, dtype=float) @ self.normal) @ np.asarray(half, dtype=float)
         h = self._height(centre)
@@ -208,9 +208,12 @@ class Inflated(Solid):
         radius: float,
         *,
         step: float = DEFAULT_STEP,
-        far: float = math.inf,
+        far: float | FloatArray = math.inf,
     ) -> FloatArray:
-        return self.solid.capsule_distance(a, b, radius, step=step, far=far + self.by) - self.by
+        return (
+            self.solid.capsule_distance(a, b, radius, step=step, far=np.asarray(far) + self.by)
+            - self.by
+        )
 
     def box_distance(
         self,
@@ -219,9 +222,12 @@ class Inflated(Solid):
         half: ArrayLike,
         *,
         step: float = DEFAULT_STEP,
-        far: float = math.inf,
+        far: float | FloatArray = math.inf,
     ) -> FloatArray:
-        return self.solid.box_distance(centre, axes, half, step=step, far=far + self.by) - self.by
+        return (
+            self.solid.box_distance(centre, axes, half, step=step, far=np.asarray(far) + self.by)
+            - self.by
+        )
 
 
 @dataclass(frozen=True)
@@ -251,14 +257,22 @@ class Intersection(Solid):
         radius: float,
         *,
         step: float = DEFAULT_STEP,
-        far: float = math.inf,
+        far: float | FloatArray = math.inf,
     ) -> FloatArray:
-        bound = np.max([p.capsule_distance(a, b, radius, step=step, far=far)
-                        for p in self.parts], axis=0)  # fmt: skip
+        each = np.array([p.capsule_distance(a, b, radius, step=step, far=far) for p in self.parts])
+        bound = each.max(axis=0)
         rows = np.flatnonzero(bound < far)
         if rows.size == 0:
             return bound
         pa, pb = np.asarray(a, dtype=float)[rows], np.asarray(b, dtype=float)[rows]
+        if self.convex:  # exact already where the deciding part is above the others everywhere:
+            ends = np.array([np.maximum(p.distance(pa), p.distance(pb)) for p in self.parts])
+            top = each[:, rows].argmax(axis=0)  # a convex part is largest at an end
+            others = np.where(np.arange(len(self.parts))[:, None] == top, -np.inf, ends).max(0)
+            loose = bound[rows] + radius < others
+            rows, pa, pb = rows[loose], pa[loose], pb[loose]
+            if rows.size == 0:
+                return bound
         out = bound.copy()
         if self.convex:
             found = _golden_min(self.distance, pa, pb) - radius
@@ -274,7 +288,7 @@ class Intersection(Solid):
         half: ArrayLike,
         *,
         step: float = DEFAULT_STEP,
-        far: float = math.inf,
+        far: float | FloatArray = math.inf,
     ) -> FloatArray:
         bound = np.max([p.box_distance(centre, axes, half, step=step, far=far)
                         for p in self.parts], axis=0)  # fmt: skip
