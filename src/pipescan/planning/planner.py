@@ -22,6 +22,7 @@ from pipescan.errors import PipescanError, SingularityError, UnreachableError
 from pipescan.geometry.welds import Weld
 from pipescan.kinematics.manipulator import Manipulator
 from pipescan.planning.acquisition_spec import AcquisitionSpec
+from pipescan.planning.arm_clearance import ArmClearance
 from pipescan.planning.checks import PlanChecks, Report, SpacingSummary
 from pipescan.planning.checks.report import Jsonable
 from pipescan.planning.coverage.evaluate import measure
@@ -36,6 +37,7 @@ from pipescan.planning.scan_spec import ScanSpec
 from pipescan.planning.speed_limit import Quantity
 from pipescan.planning.timeline import CartesianPiece, Piece
 from pipescan.planning.trajectory import Trajectory, collect_trajectory
+from pipescan.planning.transit import TransitGuard
 
 __all__ = ["Plan", "StreamedPlan", "SampleBudget", "memory_budget", "plan_scan", "stream_plan",
            "spacing_summary", "slowdown_entries", "acquisition_summary"]  # fmt: skip
@@ -203,12 +205,18 @@ def _run(
     manipulator = config.manipulator
     scan = resolve_scan(config.weld, config.scan, config.part, config.probe, config.checks)
     paths = build_passes(config.weld, scan)
-    checks = PlanChecks(manipulator, config.checks, config.motion.sample_time, config.weld,
-                        config.motion)  # fmt: skip
     motions: list[MotionKind] = []
     try:
         coverage = measure(manipulator, paths, config.part, config.probe,
                            scan_step=config.acquisition.scan_step)  # fmt: skip
+        arm = ArmClearance.build(manipulator.design, config.weld, config.part, config.probe,
+                                 config.bodies, mounts_deg={s.side: s.mount_deg
+                                                            for s in coverage.sides},
+                                 min_clearance=config.checks.min_clearance,
+                                 standoff=config.motion.standoff)  # fmt: skip
+        checks = PlanChecks(manipulator, config.checks, config.motion.sample_time, arm,
+                            config.motion)  # fmt: skip
+        guard = TransitGuard(manipulator, arm, config.checks.min_clearance)
         if remounts is None:  # a remount where the probe's mount changes between sides
             mounts = [side.mount_deg for side in coverage.sides]
             remounts = [i > 0 and mounts[i] != mounts[i - 1] for i in range(len(mounts))]
@@ -217,7 +225,7 @@ def _run(
             length = float(sum(path.length for path in paths))
             budget.check(length / config.motion.speed, config.motion.sample_time, length)
         stream = TrajectoryStream(manipulator, passes, config.motion, progress=progress,
-                                  budget=budget,
+                                  budget=budget, guard=guard,
                                   speed_cap=config.acquisition.speed_cap)  # fmt: skip
         for block in stream:
             motions.extend(tm.motion for tm in stream.timings[len(motions) :])

@@ -23,6 +23,7 @@ from pipescan.geometry.welds import WELD_TYPES, Side, Weld
 from pipescan.geometry.welds.registry import load_weld_plugins
 from pipescan.kinematics import Design, JointLimits, Manipulator
 from pipescan.planning.acquisition_spec import AcquisitionSpec
+from pipescan.planning.bodies_spec import BodiesSpec
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.coverage.part import PartSpec, ProbeSpec
 from pipescan.planning.motion_spec import MotionSpec
@@ -179,10 +180,11 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
         motion = MotionSpec(**args.get(MotionSpec, {}))  # type: ignore[arg-type]
         checks = ChecksSpec(**args.get(ChecksSpec, {}))  # type: ignore[arg-type]
         acquisition = AcquisitionSpec(**args.get(AcquisitionSpec, {}))  # type: ignore[arg-type]
+        bodies = BodiesSpec(**args.get(BodiesSpec, {}))  # type: ignore[arg-type]
         tables = tables_as_used(weld, side, {Design: design, JointLimits: limits, PartSpec: part,
                                              ProbeSpec: probe, ScanSpec: scan, MotionSpec: motion,
-                                             ChecksSpec: checks,
-                                             AcquisitionSpec: acquisition})  # fmt: skip
+                                             ChecksSpec: checks, AcquisitionSpec: acquisition,
+                                             BodiesSpec: bodies})  # fmt: skip
         return PlanConfig(
             manipulator=manipulator,
             weld=weld,
@@ -195,6 +197,7 @@ def config_from_dict(data: Mapping[str, object], *, source: str = "<config>") ->
             acquisition=acquisition,
             tables=tables,
             source=source,
+            bodies=bodies,
         )
 
 

@@ -37,6 +37,7 @@ from pipescan.geometry.welds import WELD_TYPES, SweepGeometry
 from pipescan.geometry.welds.registry import load_weld_plugins
 from pipescan.kinematics import Design, JointLimits
 from pipescan.planning.acquisition_spec import AcquisitionSpec
+from pipescan.planning.bodies_spec import BodiesSpec
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.coverage.part import AUTO, PartSpec, ProbeSpec
 from pipescan.planning.motion_spec import MotionSpec
@@ -59,6 +60,7 @@ __all__ = [
 #: The tables of a config file, in order.
 TABLES: tuple[str, ...] = (
     "design", "limits", "weld", "part", "probe", "scan", "motion", "checks", "acquisition",
+    "bodies",
 )  # fmt: skip
 
 
@@ -324,6 +326,14 @@ KEYS: Mapping[str, tuple[Key, ...]] = {
     ),
     "checks": tuple(_keys("checks", ChecksSpec)),
     "acquisition": tuple(_keys("acquisition", AcquisitionSpec)),
+    "bodies": (
+        Key("bodies", "link_radius", BodiesSpec, "link_radius", Shape.NUMBERS, 3),
+        Key("bodies", "holder_length", BodiesSpec, "holder_length", Shape.NUMBER_OR_AUTO),
+        Key("bodies", "holder_width", BodiesSpec, "holder_width", Shape.NUMBER_OR_AUTO),
+        Key("bodies", "holder_height", BodiesSpec, "holder_height"),
+        Key("bodies", "contact_height", BodiesSpec, "contact_height"),
+        Key("bodies", "clamp_ring", BodiesSpec, "clamp_ring", Shape.NUMBERS, 2),
+    ),
 }
 
 

@@ -5,8 +5,9 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 from pipescan.kinematics.manipulator import Manipulator
+from pipescan.planning.arm_clearance import ArmClearance
 from pipescan.planning.checks.causes import CauseContext, causes_of
-from pipescan.planning.checks.clearance import ClearanceCheck, Part
+from pipescan.planning.checks.clearance import ClearanceCheck
 from pipescan.planning.checks.coverage import coverage_violations
 from pipescan.planning.checks.joints import JointPositionCheck, joint_rate_checks
 from pipescan.planning.checks.margins import SingularityCheck
@@ -35,9 +36,9 @@ class PlanChecks:
         The thresholds.
     sample_time : float
         ``T_S`` [s] (for the jerk).
-    part : Part, optional
-        The weld's pipes as solids: the probe point must stay outside them during the
-        joint-space moves (check ``clearance``); without it that check is skipped.
+    clearance : ArmClearance, optional
+        The arm's bodies and the part's solids: every body must stay ``ChecksSpec.min_clearance``
+        off the part on every sample (check ``clearance``); without it that check is skipped.
     motion : MotionSpec, optional
         The path limits, for the numbers in the joint-rate causes' hints.
     """
@@ -47,7 +48,7 @@ class PlanChecks:
         manipulator: Manipulator,
         checks: ChecksSpec,
         sample_time: float,
-        part: Part | None = None,
+        clearance: ArmClearance | None = None,
         motion: MotionSpec | None = None,
     ) -> None:
         self.spec = checks
@@ -59,7 +60,8 @@ class PlanChecks:
                                                                         sample_time)  # fmt: skip
         self.singularity = SingularityCheck(manipulator.design, checks.min_d3, checks.min_rho)
         self.tilt = TiltCheck(checks.tilt_limit_deg)
-        self.clearance = None if part is None else ClearanceCheck(part)
+        self.clearance = (None if clearance is None
+                          else ClearanceCheck(clearance, checks.min_clearance))  # fmt: skip
         self.samples = 0
 
     @property
@@ -118,8 +120,7 @@ class PlanChecks:
             max_abs_dddq=tuple(float(v) for v in self.jerk.max_abs),
             spacing={} if spacing is None else spacing.to_dict(),
             inputs=dict(inputs or {}),
-            min_transit_clearance_m=None if self.clearance is None
-            else self.clearance.min_clearance_m,
+            clearance_m=None if self.clearance is None else dict(self.clearance.min_clearance_m),
             coverage=None if coverage is None else coverage_summary(coverage),
             causes=causes_of(violations, context),
         )  # fmt: skip
@@ -133,7 +134,7 @@ def check_trajectory(
     path_length: float,
     spacing: SpacingSummary | None = None,
     inputs: Mapping[str, Jsonable] | None = None,
-    part: Part | None = None,
+    clearance: ArmClearance | None = None,
     coverage: Coverage | None = None,
     motion: MotionSpec | None = None,
 ) -> Report:
@@ -152,9 +153,9 @@ def check_trajectory(
     inputs : mapping, optional
         The inputs as used (``design, limits, weld, scan, motion, checks``), copied into the
         report.
-    part : Part, optional
-        The weld's pipes as solids, for the ``clearance`` check (reported as
-        ``min_transit_clearance_m``); without it the check is skipped and the key is null.
+    clearance : ArmClearance, optional
+        The arm's bodies and the part's solids, for the ``clearance`` check (reported as
+        ``clearance_m``); without it the check is skipped and the key is null.
     coverage : Coverage, optional
         The scan's coverage (:func:`pipescan.planning.coverage.evaluate.measure`), for the
         coverage checks and the report's ``coverage``; without it both are left out.
@@ -165,7 +166,7 @@ def check_trajectory(
     -------
     Report
     """
-    run = PlanChecks(manipulator, checks, trajectory.sample_time, part, motion)
+    run = PlanChecks(manipulator, checks, trajectory.sample_time, clearance, motion)
     for block in trajectory.blocks():
         run.update(block, trajectory.motions)
     return run.report(duration=trajectory.duration, segments=trajectory.segments,
