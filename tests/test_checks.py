@@ -49,7 +49,7 @@ def _checked_under(plan, **limits):
     lim = dataclasses.replace(plan.manipulator.limits, **limits)
     manipulator = Manipulator(plan.manipulator.design, lim)
     report = check_trajectory(plan.trajectory, manipulator, plan.config.checks,
-                              path_length=plan.path.length, part=plan.weld)  # fmt: skip
+                              path_length=plan.path.length)  # fmt: skip
     return dataclasses.replace(plan, report=report)
 
 

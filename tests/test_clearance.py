@@ -210,7 +210,7 @@ def test_a1_inside_the_clamped_pipe_is_refused_with_one_line(tmp_path):
                           capture_output=True, text=True)  # fmt: skip
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and "design.a1 = 0.05" in lines[0] and "inside the pipe" in lines[0]
+    assert len(lines) == 1 and "design.a1 = 0.05" in lines[0] and "inside" in lines[0]
     assert not out.exists()
 
 

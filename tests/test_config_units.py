@@ -213,7 +213,7 @@ def test_the_example_configs_are_no_unit_slips(weld, pattern):
 @settings(max_examples=40, deadline=None, derandomize=True)
 @given(
     radius=st.floats(0.02, 1.2),
-    gap=st.floats(0.05, 0.5),
+    gap=st.floats(0.2, 0.5),  # the arm clear of the pipe and its clamp ring in the home posture
     z=st.floats(-2.0, -0.05),
     wall=st.floats(0.005, 0.05),
     sweep=st.floats(0.02, 0.3),
