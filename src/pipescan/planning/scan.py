@@ -277,7 +277,8 @@ def _spacing(weld: Weld, spec: ScanSpec, start: float, span: float) -> Spacing:
 
 
 def _meander(
-    weld: Weld, spec: ScanSpec, side: Side, start: float, span: float, full_turn: bool
+    weld: Weld, spec: ScanSpec, side: Side, start: float, span: float, full_turn: bool,
+    segments_too: bool = True,
 ) -> ScanPath:
     c, length = float(spec.offset), float(spec.sweep_length)
     far = c + length
@@ -302,6 +303,9 @@ def _meander(
     if not weld.closed:
         a, b = weld.centreline.interval
         feet = np.clip(feet, a, b)
+    if not segments_too:  # the feet alone, for the search of an automatic spacing
+        feet.setflags(write=False)
+        return ScanPath((), spacing, weld, spec, side, feet)
     u_feet = np.asarray(weld.weld_arc_length(float(feet[0]), feet), dtype=float)
     surface = weld.surface(side)
     segments: list[PathSegment] = []
@@ -337,7 +341,7 @@ def _meander(
     return ScanPath(tuple(segments), spacing, weld, spec, side, feet)
 
 
-def build_scan(weld: Weld, spec: ScanSpec) -> ScanPath:
+def build_scan(weld: Weld, spec: ScanSpec, *, segments: bool = True) -> ScanPath:
     """The scan path of ``spec`` on ``weld``.
 
     Parameters
@@ -345,6 +349,9 @@ def build_scan(weld: Weld, spec: ScanSpec) -> ScanPath:
     weld : Weld
         Any registered weld type (:data:`~pipescan.geometry.welds.WELD_TYPES`).
     spec : ScanSpec
+    segments : bool
+        False: a meander's feet and spacing alone, with no segments (what the search of an
+        automatic spacing measures; a simple scan is built whole).
 
     Returns
     -------
@@ -373,7 +380,7 @@ def build_scan(weld: Weld, spec: ScanSpec) -> ScanPath:
     side, start, span, full_turn = _resolve(weld, spec)
     if spec.pattern is Pattern.SIMPLE:
         return _simple(weld, spec, side, start, span, full_turn)
-    return _meander(weld, spec, side, start, span, full_turn)
+    return _meander(weld, spec, side, start, span, full_turn, segments)
 
 
 def scan_sides(weld: Weld, spec: ScanSpec) -> tuple[Side, ...]:
@@ -408,7 +415,7 @@ def check_sides(weld: Weld, sides: Sequence[Side | str]) -> tuple[Side, ...]:
     return tuple(out)
 
 
-def build_passes(weld: Weld, spec: ScanSpec) -> tuple[ScanPath, ...]:
+def build_passes(weld: Weld, spec: ScanSpec, *, segments: bool = True) -> tuple[ScanPath, ...]:
     """The scan path of every side of ``spec`` on ``weld``, one per side, in order.
 
     Each is what :func:`build_scan` gives for that side alone (its ``spec`` has ``side`` set
@@ -420,6 +427,8 @@ def build_passes(weld: Weld, spec: ScanSpec) -> tuple[ScanPath, ...]:
     weld : Weld
     spec : ScanSpec
         ``sides`` for several passes; without it the one side of :func:`build_scan`.
+    segments : bool
+        As :func:`build_scan`.
 
     Returns
     -------
@@ -433,5 +442,6 @@ def build_passes(weld: Weld, spec: ScanSpec) -> tuple[ScanPath, ...]:
     """
     sides = scan_sides(weld, spec)
     if spec.sides is None:
-        return (build_scan(weld, spec),)
-    return tuple(build_scan(weld, replace(spec, side=side, sides=None)) for side in sides)
+        return (build_scan(weld, spec, segments=segments),)
+    return tuple(build_scan(weld, replace(spec, side=side, sides=None), segments=segments)
+                 for side in sides)  # fmt: skip

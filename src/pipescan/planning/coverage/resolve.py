@@ -74,7 +74,7 @@ def _spacing(weld: Weld, spec: ScanSpec, target: float) -> float:
     d = target
     for _ in range(_SPACING_ROUNDS):
         trial = dataclasses.replace(spec, spacing=d)
-        worst = max(max_pitch(p) for p in build_passes(weld, trial))
+        worst = max(max_pitch(p) for p in build_passes(weld, trial, segments=False))
         if worst <= 0.0:
             return d  # one sweep: nothing to compare
         if target * (1.0 - 2e-3) <= worst <= target:
