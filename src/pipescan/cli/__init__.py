@@ -37,6 +37,7 @@ _COMMAND_MODULES = (
     "pipescan.cli.kinematics",  # fk, ik
     "pipescan.cli.paper",  # paper
     "pipescan.cli.plan",  # plan, example-config
+    "pipescan.cli.reach",  # reach
     "pipescan.cli.urdf",  # urdf
 )
 
