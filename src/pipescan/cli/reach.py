@@ -41,8 +41,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="output directory (default: pipescan-reach)")  # fmt: skip
     p.add_argument("--workers", type=_positive, metavar="N",
                    help="local worker processes (default: every core)")  # fmt: skip
-    p.add_argument("--design", metavar="KEY=LO:HI:N",
-                   help="also vary a design key over N values (e.g. a1=0.35:0.6:6)")
+    p.add_argument(
+        "--design",
+        metavar="KEY=LO:HI:N",
+        help="also vary a design key over N values (e.g. a1=0.35:0.6:6)",
+    )
     p.add_argument("--range", type=float, default=0.4, metavar="M", dest="half_range",
                    help="the clamp moves this far either way [m] (default: 0.4)")  # fmt: skip
     p.add_argument("--steps", type=_positive, default=9, metavar="N",

@@ -159,7 +159,9 @@ def parse_design_grid(text: str) -> tuple[str, float, float, int]:
     try:
         lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
     except ValueError:
-        raise InputError(f"--design {text!r}: LO and HI must be numbers, N a whole number") from None
+        raise InputError(
+            f"--design {text!r}: LO and HI must be numbers, N a whole number"
+        ) from None
     if not (math.isfinite(lo) and math.isfinite(hi)) or n < 1 or n > 1000:
         raise InputError(f"--design {text!r}: LO, HI finite and 1 <= N <= 1000")
     return column, lo, hi, n
@@ -221,8 +223,8 @@ def reach_study(
         raise InputError(f"reach range {half_range!r} m in {steps!r} steps: need a range >= 0 "
                          "and 1 <= steps <= 1000")  # fmt: skip
     offsets = _steps(-half_range, half_range, steps)
-    axes = [StudyAxis(tuple(f"weld.{k}" for k in keys),
-                      tuple(tuple(round(o + d, 9) for o in own) for d in offsets), own)]  # fmt: skip
+    positions = tuple(tuple(round(o + d, 9) for o in own) for d in offsets)
+    axes = [StudyAxis(tuple(f"weld.{k}" for k in keys), positions, own)]
     if weld_type == "branch":
         gamma = _number(tables, "weld", "gamma", _weld_default("branch", "gamma"))
         axes.append(StudyAxis(("weld.gamma",),

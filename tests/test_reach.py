@@ -1,0 +1,78 @@
+"""``pipescan reach``: the config planned at many clamp positions, reach.csv and reach.png."""
+
+from __future__ import annotations
+
+import csv
+import math
+
+import pytest
+
+from pipescan.cli import main
+from pipescan.io.config import example_config
+from pipescan.io.config.reach_grid import parse_design_grid, reach_study
+
+
+def _config(tmp_path, weld_type):
+    path = tmp_path / f"{weld_type}.toml"
+    path.write_text(example_config(weld_type), encoding="utf-8")
+    return path
+
+
+def test_girth_own_placement_passes_and_one_a_metre_lower_does_not(tmp_path, capsys):
+    config = _config(tmp_path, "circumferential")
+    out = tmp_path / "out"
+    code = main(["reach", str(config), "-o", str(out), "--workers", "1",
+                 "--range", "1.0", "--steps", "3"])  # fmt: skip
+    assert code == 0, capsys.readouterr().err
+    with open(out / "reach.csv", encoding="utf-8", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+        columns = list(rows[0].keys())
+    assert columns == ["weld.z_weld", "ok", "cause"]
+    by_z = {round(float(r["weld.z_weld"]), 6): r for r in rows}
+    assert set(by_z) == {-1.4, -0.4, 0.6}  # the example's z_weld = -0.4, +- 1 m
+    assert by_z[-0.4]["ok"] == "true" and by_z[-0.4]["cause"] == ""
+    assert by_z[-1.4]["ok"] == "false" and by_z[-1.4]["cause"] != ""
+    png = (out / "reach.png").read_bytes()
+    assert png.startswith(b"\x89PNG\r\n\x1a\n") and len(png) > 1000
+    assert "of 3 placements pass" in capsys.readouterr().out
+
+
+def test_bad_design_grid_is_one_line_and_exit_2(tmp_path, capsys):
+    config = _config(tmp_path, "circumferential")
+    out = tmp_path / "out"
+    assert main(["reach", str(config), "-o", str(out), "--design", "a1=0.3:x:4"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--design" in err
+    assert not out.exists()
+
+
+def test_unknown_design_key_is_refused():
+    with pytest.raises(Exception, match="not a number key"):
+        parse_design_grid("a9=0.1:0.2:3")
+    assert parse_design_grid("a1=0.35:0.6:6") == ("design.a1", 0.35, 0.6, 6)
+
+
+def test_seam_moves_both_ends_and_its_first_foot(tmp_path):
+    study = reach_study(_config(tmp_path, "longitudinal"), half_range=0.2, steps=3)
+    assert study.columns == ("weld.z_start", "weld.z_end")
+    own = study.own_values()
+    assert own == (-0.6, -0.3)
+    for values in study.placements():
+        shift = values[0] - own[0]
+        assert values[1] - own[1] == pytest.approx(shift)
+        tables = study.tables_at(values)
+        assert tables["scan"]["start_angle"] == pytest.approx(-0.6 + shift)
+        assert tables["scan"]["span"] <= 0.1
+        assert tables["motion"]["sample_time"] >= 0.02
+
+
+def test_tee_grid_varies_height_and_gamma_with_a_design_axis(tmp_path):
+    study = reach_study(_config(tmp_path, "branch"), "a1=0.4:0.5:2")
+    assert study.columns == ("weld.z0k", "weld.gamma", "design.a1")
+    points = study.placements()
+    assert len(points) == 9 * 5 * 2
+    gammas = sorted({p[1] for p in points})
+    assert gammas[0] == pytest.approx(-math.pi / 4) and gammas[-1] == pytest.approx(math.pi / 4)
+    heights = sorted({p[0] for p in points})
+    assert heights[0] == pytest.approx(-0.8 - 0.4) and heights[-1] == pytest.approx(-0.8 + 0.4)
+    assert study.tables_at(points[0])["scan"]["span"] <= 0.3
