@@ -49,6 +49,8 @@ def test_bad_design_grid_is_one_line_and_exit_2(tmp_path, capsys):
 def test_unknown_design_key_is_refused():
     with pytest.raises(Exception, match="not a number key"):
         parse_design_grid("a9=0.1:0.2:3")
+    with pytest.raises(Exception, match="not a number key"):
+        parse_design_grid("bodies.link_radius=0.01:0.03:3")
     assert parse_design_grid("a1=0.35:0.6:6") == ("design.a1", 0.35, 0.6, 6)
 
 

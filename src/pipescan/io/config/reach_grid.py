@@ -33,7 +33,7 @@ from pathlib import Path
 from pipescan.errors import ConfigError, InputError
 
 from .files import _read_config_file
-from .keys import KEYS, weld_keys
+from .keys import KEYS, Shape, weld_keys
 
 __all__ = [
     "POSITION_RANGE_M",
@@ -154,7 +154,8 @@ def parse_design_grid(text: str) -> tuple[str, float, float, int]:
         raise InputError(f"--design {text!r}: expected KEY=LO:HI:N (e.g. a1=0.35:0.6:6)")
     column = name.strip() if "." in name else f"design.{name.strip()}"
     table, key = column.split(".", 1)
-    if table == "weld" or key not in {k.name for k in KEYS.get(table, ())}:
+    numbers = {k.name for k in KEYS.get(table, ()) if k.shape is Shape.NUMBER}
+    if table == "weld" or key not in numbers:
         raise InputError(f"--design {text!r}: {column} is not a number key of the config")
     try:
         lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
