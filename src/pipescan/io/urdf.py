@@ -13,8 +13,14 @@ URDF limits carry position and velocity only: URDF has no acceleration or jerk l
 of :class:`~pipescan.kinematics.JointLimits` are not written (MoveIt users put them in their
 ``joint_limits.yaml``). pipescan does not model forces: the required ``effort`` attribute is
 written as given by the caller (0 by default, meaning "not modelled"). Links have simple visual
-geometry (boxes and cylinders) so the model shows in RViz; there are no inertials or collision
-shapes.
+geometry (boxes and cylinders) so the model shows in RViz; there are no inertials. Given the
+arm's bodies (:class:`~pipescan.planning.arm_clearance.ArmClearance`), each link carries the
+clearance check's collision geometry: link 1's and link 3's capsules as a cylinder with a sphere
+at each end (in URDF ``link1`` and ``link4``), the probe holder's box (in ``transducer``, at the
+first side's mount, the whole box: the wedge is exempt only on the surface), and the slide's
+capsule on the ram (``link3``) over the whole stroke: a URDF shape cannot change length with
+``d3``, so it covers the slide at every ``d3`` and reaches past the joint-2 axis when ``d3`` is
+short of the stroke's end.
 
 The joint chain itself (:func:`~pipescan.kinematics.chain.chain_transforms`, the frames, and
 :func:`~pipescan.kinematics.chain.link_points`) is the kinematics layer's.
@@ -38,6 +44,7 @@ from pipescan.errors import InputError, short_repr
 from pipescan.io.export import atomic_write_text
 from pipescan.kinematics.design import JOINT_NAMES, Design, JointLimits
 from pipescan.kinematics.manipulator import Manipulator
+from pipescan.planning.arm_clearance import ArmClearance
 from pipescan.validation import check_number
 
 __all__ = [
@@ -196,6 +203,48 @@ def _add_links(robot: ET.Element, v: _Values) -> None:
     )
 
 
+def _add_collision(
+    link: ET.Element, geometry: str, size: Sequence[float], xyz: Sequence[float],
+    rpy: Sequence[float] = (0.0, 0.0, 0.0),
+) -> None:  # fmt: skip
+    col = ET.SubElement(link, "collision")
+    ET.SubElement(col, "origin", xyz=_vec(*xyz), rpy=_vec(*rpy))
+    geom = ET.SubElement(col, "geometry")
+    if geometry == "box":
+        ET.SubElement(geom, "box", size=" ".join(map(_fmt_size, size)))
+    elif geometry == "sphere":
+        ET.SubElement(geom, "sphere", radius=_fmt_size(size[0]))
+    else:
+        ET.SubElement(geom, "cylinder", radius=_fmt_size(size[0]), length=_fmt_size(size[1]))
+
+
+def _add_capsule_x(link: ET.Element, x0: float, x1: float, radius: float) -> None:
+    """A capsule along the link frame's x axis from ``x0`` to ``x1``."""
+    if abs(x1 - x0) > 0:
+        _add_collision(link, "cylinder", (radius, abs(x1 - x0)), ((x0 + x1) / 2, 0, 0),
+                       (0, math.pi / 2, 0))  # fmt: skip
+    for x in (x0, x1):
+        _add_collision(link, "sphere", (radius,), (x, 0, 0))
+
+
+def _add_bodies(robot: ET.Element, v: _Values, arm: ArmClearance, side: int) -> None:
+    """The collision geometry of the clearance check's bodies (the module describes it)."""
+    links = {link.get("name"): link for link in robot.iter("link")}
+    r1, r2, r3 = arm.link_radius
+    _add_capsule_x(links["link1"], arm.link1_start, v.design["a1"], r1)
+    _add_capsule_x(links["link4"], 0.0, v.design["a4"], r3)
+    back, front = max(v.upper[2], 0.0), max(-v.lower[2], 0.0)  # J4 - d3 z over the stroke
+    if back + front > 0:
+        _add_collision(links["link3"], "cylinder", (r2, back + front), (0, 0, (front - back) / 2))
+    for z in (-back, front):
+        _add_collision(links["link3"], "sphere", (r2,), (0, 0, z))
+    length, width, height = arm.holder
+    m = math.radians(arm.mounts_deg[side])
+    along = arm.index_to_front - 0.5 * length  # the box's centre ahead of the index point
+    centre = (-0.5 * height, along * math.sin(m), along * math.cos(m))
+    _add_collision(links[TRANSDUCER_FRAME], "box", (height, width, length), centre, (-m, 0, 0))
+
+
 def _add_joints(robot: ET.Element, v: _Values) -> None:
     """The four joints of the chain with their limits, and the fixed transducer mount."""
     d = v.design
@@ -234,6 +283,8 @@ def urdf_from_design(
     *,
     name: str = "pipescan_rrpr",
     effort: float | Sequence[float] = 0.0,
+    bodies: ArmClearance | None = None,
+    side: int = 0,
 ) -> str:
     """The URDF text of the manipulator for a design and its joint limits.
 
@@ -250,6 +301,10 @@ def urdf_from_design(
     effort : float or sequence of 4 floats, optional
         The URDF ``effort`` limit per joint [N m or N]; pipescan does not model forces, and the
         default 0 means "not modelled".
+    bodies : ArmClearance, optional
+        The arm's bodies: each link gets their collision geometry (none without).
+    side : int, optional
+        The side code whose probe mount places the holder box (default 0, the first side).
 
     Returns
     -------
@@ -276,6 +331,8 @@ def urdf_from_design(
         m = ET.SubElement(robot, "material", name=mat)
         ET.SubElement(m, "color", rgba=_vec(*rgba))
     _add_links(robot, values)
+    if bodies is not None:
+        _add_bodies(robot, values, bodies, side)
     _add_joints(robot, values)
     ET.indent(robot, space="  ")
     return _HEADER + ET.tostring(robot, encoding="unicode") + "\n"
