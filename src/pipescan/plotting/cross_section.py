@@ -21,7 +21,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import InputError
-from pipescan.planning.coverage.volume import covered_intervals, roi_half_width, volume_coverage
+from pipescan.planning.coverage.volume import (
+    crossing_depths,
+    joined_intervals,
+    roi_half_width,
+    volume_coverage,
+)
 from pipescan.plotting.canvas import new_figure, save_figure
 from pipescan.plotting.coverage_map import GAP_COLOUR
 
@@ -50,30 +55,6 @@ _SIDE_COLOURS = ("#1f4e9c", "#7b3294")
 _MM = 1e3
 #: Size of the figure [in].
 _SIZE = (14.0, 8.0)
-
-
-def _intervals(thickness: float, angles: tuple[float, float], band: FloatArray,
-               other: FloatArray | None, z: FloatArray) -> FloatArray:  # fmt: skip
-    """The covered intervals at depths ``z`` (nz,): shape (nz, 2 or 4, 2), the other side's
-    mirrored (``s -> -s``)."""
-    iv = covered_intervals(thickness, angles, band, z)
-    if other is not None:
-        ov = covered_intervals(thickness, angles, other, z)
-        iv = np.concatenate([iv, -ov[..., ::-1]], axis=-2)
-    return iv
-
-
-def _knots(thickness: float, ends: FloatArray) -> FloatArray:
-    """Sorted depths in ``[0, t]`` where two of the linear functions ``ends`` cross.
-
-    ``ends`` has shape (2, n): each function's value at ``z = 0`` and at ``z = t``.
-    """
-    zs = [0.0, thickness]
-    for i, j in itertools.combinations(range(ends.shape[1]), 2):
-        d0, d1 = ends[0, i] - ends[0, j], ends[1, i] - ends[1, j]
-        if d0 * d1 < 0.0:
-            zs.append(thickness * d0 / (d0 - d1))
-    return np.unique(np.clip(zs, 0.0, thickness))
 
 
 def _merge(lo: FloatArray, hi: FloatArray, tol: float) -> list[tuple[int, int]]:
@@ -121,18 +102,14 @@ def section_pieces(
     t = float(thickness)
     b = np.asarray(band, dtype=float)
     o = None if other_band is None else np.asarray(other_band, dtype=float)
-    z_ends = np.array([0.0, t])
-    h_ends = roi_half_width(part, t, z_ends)
-    iv = _intervals(t, angles, b, o, z_ends)  # (2, n, 2)
-    ends = np.concatenate([iv.reshape(2, -1), np.stack([-h_ends, h_ends], axis=-1)], axis=-1)
-    knots = _knots(t, ends)
+    knots = np.unique(crossing_depths(part, t, angles, b, o)[0])
     tol = 1e-9 * t
     covered: list[FloatArray] = []
     uncovered: list[FloatArray] = []
     for za, zb in itertools.pairwise(knots):
         z = np.array([za, 0.5 * (za + zb), zb])
         h = roi_half_width(part, t, z)[:, None]
-        cut = np.clip(_intervals(t, angles, b, o, z), -h[..., None], h[..., None])
+        cut = np.clip(joined_intervals(t, angles, b, z, o), -h[..., None], h[..., None])
         lo, hi = cut[..., 0], cut[..., 1]  # (3, n): top, middle, bottom of the slab
         start = -h[:, 0]
         for first, reach in _merge(lo[1], hi[1], tol):

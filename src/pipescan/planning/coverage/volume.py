@@ -23,7 +23,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from pipescan.planning.coverage.part import PartSpec
 
-__all__ = ["roi_half_width", "covered_intervals", "volume_coverage", "union_length"]
+__all__ = ["roi_half_width", "covered_intervals", "joined_intervals", "crossing_depths",
+           "volume_coverage", "union_length"]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 
@@ -107,6 +108,66 @@ def _ends(thickness: float, angles: tuple[float, float], band: FloatArray, mirro
     return [(-c, -k) for c, k in ends] if mirror else ends
 
 
+def joined_intervals(
+    thickness: float,
+    angles: tuple[float, float],
+    band: ArrayLike,
+    z: ArrayLike,
+    other: ArrayLike | None = None,
+    other_angles: tuple[float, float] | None = None,
+) -> FloatArray:
+    """The covered intervals of one side at depths ``z``, joined by the other side's, mirrored.
+
+    As :func:`covered_intervals` (shape ``(broadcast, 2, 2)``), with ``other`` (the other
+    side's band, broadcast like ``band``) a shape ``(broadcast, 4, 2)``: its intervals
+    mirrored, ``s -> -s``, after this side's.
+    """
+    iv = covered_intervals(thickness, angles, band, z)
+    if other is None:
+        return iv
+    ov = covered_intervals(thickness, other_angles or angles, other, z)
+    return np.concatenate([iv, -ov[..., ::-1]], axis=-2)
+
+
+def crossing_depths(
+    part: PartSpec,
+    thickness: float,
+    angles: tuple[float, float],
+    bands: ArrayLike,
+    other: ArrayLike | None = None,
+    other_angles: tuple[float, float] | None = None,
+) -> FloatArray:
+    """Sorted depths, ``0`` and ``t`` among them, where two of the linear functions of ``z``
+    that bound the covered set or the ROI cross inside ``(0, t)``: the covered length of the
+    ROI is linear between consecutive ones.
+
+    Parameters as :func:`volume_coverage`.
+
+    Returns
+    -------
+    ndarray, shape (m, K) [m]
+        ``K`` the same for every station; a pair that does not cross adds a depth ``0``.
+    """
+    bands = np.atleast_2d(np.asarray(bands, dtype=float))
+    t = float(thickness)
+    g, w, e = part.root_gap, part.cap_width, part.haz_width
+    slope_h = -(w - g) / (2.0 * t)
+    h0 = g / 2 + (w - g) / 2 + e
+    m = bands.shape[0]
+    lines = [(np.full(m, h0), np.full(m, slope_h)), (np.full(m, -h0), np.full(m, -slope_h))]
+    lines += _ends(t, angles, bands, mirror=False)
+    if other is not None:
+        other_b = np.atleast_2d(np.asarray(other, dtype=float))
+        lines += _ends(t, other_angles or angles, other_b, mirror=True)
+    knots = [np.zeros(m), np.full(m, t)]
+    for (c1, k1), (c2, k2) in itertools.combinations(lines, 2):
+        dk = k1 - k2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            zc = np.where(np.abs(dk) > 1e-300, (c2 - c1) / dk, -1.0)
+        knots.append(np.where((zc > 0.0) & (zc < t), zc, 0.0))
+    return np.sort(np.stack(knots, axis=-1), axis=-1)
+
+
 def volume_coverage(
     part: PartSpec,
     thickness: float,
@@ -140,27 +201,12 @@ def volume_coverage(
     bands = np.atleast_2d(np.asarray(bands, dtype=float))
     t = float(thickness)
     g, w, e = part.root_gap, part.cap_width, part.haz_width
-    slope_h = -(w - g) / (2.0 * t)
-    h0 = g / 2 + (w - g) / 2 + e
-    m = bands.shape[0]
-    lines = [(np.full(m, h0), np.full(m, slope_h)), (np.full(m, -h0), np.full(m, -slope_h))]
-    lines += _ends(t, angles, bands, mirror=False)
-    if other is not None:
-        other_b = np.atleast_2d(np.asarray(other, dtype=float))
-        lines += _ends(t, other_angles or angles, other_b, mirror=True)
-    # Depths where two ends cross, inside (0, t): the covered length is linear between them.
-    knots = [np.zeros(m), np.full(m, t)]
-    for (c1, k1), (c2, k2) in itertools.combinations(lines, 2):
-        dk = k1 - k2
-        with np.errstate(divide="ignore", invalid="ignore"):
-            zc = np.where(np.abs(dk) > 1e-300, (c2 - c1) / dk, -1.0)
-        knots.append(np.where((zc > 0.0) & (zc < t), zc, 0.0))
-    z = np.sort(np.stack(knots, axis=-1), axis=-1)  # (m, K)
+    other_b = None if other is None else np.atleast_2d(np.asarray(other, dtype=float))
+    z = crossing_depths(part, t, angles, bands, other_b, other_angles)  # (m, K)
     half = roi_half_width(part, t, z)
-    iv = covered_intervals(t, angles, bands[:, None, :], z)  # (m, K, 2, 2)
-    if other is not None:
-        ov = covered_intervals(t, other_angles or angles, other_b[:, None, :], z)
-        iv = np.concatenate([iv, -ov[..., ::-1]], axis=-2)
+    iv = joined_intervals(t, angles, bands[:, None, :], z,
+                          None if other_b is None else other_b[:, None, :],
+                          other_angles)  # (m, K, 2 or 4, 2)  # fmt: skip
     covered = union_length(iv, -half, half)  # (m, K)
     area = 0.5 * np.sum((covered[:, 1:] + covered[:, :-1]) * np.diff(z, axis=-1), axis=-1)
     roi = t * (g + (w - g) / 2 + 2 * e)  # the trapezoid's area, full width
