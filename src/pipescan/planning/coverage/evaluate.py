@@ -34,8 +34,8 @@ from pipescan.planning.orientation import orientation_from_normal
 from pipescan.planning.scan import ScanPath
 from pipescan.planning.scan_spec import Pattern
 
-__all__ = ["thickness_of", "sweep_points", "compares_last_with_first", "side_coverage",
-           "combined_coverage", "measure", "DEFAULT_SCAN_STEP"]  # fmt: skip
+__all__ = ["thickness_of", "sweep_points", "sweep_grid", "compares_last_with_first",
+           "side_coverage", "combined_coverage", "measure", "DEFAULT_SCAN_STEP"]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 
@@ -96,6 +96,30 @@ def compares_last_with_first(path: ScanPath) -> bool:
     return bool(full_turn and feet.size > 2 and not past_start)
 
 
+def sweep_grid(path: ScanPath) -> tuple[FloatArray, FloatArray, FloatArray, bool]:
+    """A meander's sweeps sampled at the ``v`` levels they share, and the pitch between them.
+
+    Returns
+    -------
+    v_levels : ndarray, shape (nv,) [m]
+        ``V_LEVELS`` levels from the offset to the sweeps' far end.
+    points : ndarray, shape (m, nv, 3) [m]
+        Each sweep's points at those levels.
+    pitch : ndarray, shape (m - 1 + closed, nv) [m]
+        Adjacent sweeps' distances at equal ``v`` (empty rows for a single sweep).
+    closed : bool
+        Whether the last row compares the last sweep with the first
+        (:func:`compares_last_with_first`).
+    """
+    spec, feet = path.spec, np.asarray(path.feet, dtype=float)
+    c, length = float(spec.offset), float(spec.sweep_length)
+    v_levels = np.linspace(c, c + length, V_LEVELS)
+    pts = sweep_points(path.weld, path.side, feet, v_levels, spec.sweep_geometry)
+    closed = compares_last_with_first(path)
+    p = pitch_between(pts, closed) if feet.size > 1 else np.zeros((0, v_levels.size))
+    return v_levels, pts, p, closed
+
+
 def side_coverage(
     manipulator: Manipulator,
     path: ScanPath,
@@ -125,12 +149,8 @@ def side_coverage(
     angles = probe.angle_range
     if spec.pattern is Pattern.SIMPLE:
         return _simple_coverage(manipulator, path, part, probe, scan_step)
-    c, length = float(spec.offset), float(spec.sweep_length)
-    v_levels = np.linspace(c, c + length, V_LEVELS)
     feet = np.asarray(path.feet, dtype=float)
-    pts = sweep_points(weld, side, feet, v_levels, spec.sweep_geometry)
-    closed = compares_last_with_first(path)
-    p = pitch_between(pts, closed) if feet.size > 1 else np.zeros((0, v_levels.size))
+    v_levels, pts, p, closed = sweep_grid(path)
     _, v_perp, _ = weld.weld_coordinates(side, pts)
     band = np.stack([v_perp.min(axis=1), v_perp.max(axis=1)], axis=-1)
     pose = _heading(manipulator, weld, side, pts)

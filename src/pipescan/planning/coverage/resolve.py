@@ -22,14 +22,8 @@ import numpy as np
 from pipescan.geometry.welds import Side, Weld
 from pipescan.planning.checks_spec import ChecksSpec
 from pipescan.planning.coverage.auto import auto_offset, auto_sweep_length
-from pipescan.planning.coverage.evaluate import (
-    V_LEVELS,
-    compares_last_with_first,
-    sweep_points,
-    thickness_of,
-)
+from pipescan.planning.coverage.evaluate import sweep_grid, thickness_of
 from pipescan.planning.coverage.part import AUTO, PartSpec, ProbeSpec
-from pipescan.planning.coverage.pitch import pitch as pitch_between
 from pipescan.planning.coverage.volume import volume_coverage
 from pipescan.planning.scan import ScanPath, build_passes
 from pipescan.planning.scan_spec import Pattern, ScanSpec
@@ -60,14 +54,8 @@ def _simple_offset(part: PartSpec, probe: ProbeSpec, thickness: float) -> float:
 
 def max_pitch(path: ScanPath) -> float:
     """The largest pitch of a meander's sweeps over the band they share [m] (0 for one sweep)."""
-    feet = np.asarray(path.feet, dtype=float)
-    if feet.size < 2:
-        return 0.0
-    spec = path.spec
-    c, length = float(spec.offset), float(spec.sweep_length)
-    v = np.linspace(c, c + length, V_LEVELS)
-    pts = sweep_points(path.weld, path.side, feet, v, spec.sweep_geometry)
-    return float(pitch_between(pts, compares_last_with_first(path)).max())
+    pitch = sweep_grid(path)[2]
+    return float(pitch.max()) if pitch.size else 0.0
 
 
 def _spacing(weld: Weld, spec: ScanSpec, target: float) -> float:
