@@ -1,9 +1,9 @@
 """Benchmark of a large plan streamed end to end, beside numpy.savetxt, with peak memory.
 
 Run: ``python benchmarks/bench_large_plan.py [--binary] [--sample-time T]``. The plan is the
-built-in default with ``weld.r1 = 0.5``, ``weld.r2 = 0.6``, ``design.a1 = 0.65``,
-``scan.spacing = 0.002``, ``scan.sweep_length = 0.1`` and ``motion.sample_time = 0.001``
-(about 6.7 million samples). Prints, from one run, each part in a fresh process:
+built-in default (the paper's tee, both sides) with ``scan.spacing = 0.0025``,
+``scan.sweep_length = 0.1`` and ``motion.sample_time = 0.001`` (about 6.7 million samples), a
+plan that passes every check. Prints, from one run, each part in a fresh process:
 
 * the end-to-end time of ``pipescan plan --no-plots`` on it (config to ``trajectory.csv`` and
   ``report.json`` in a staged output directory) and the process's peak RSS -- targets: at most
@@ -26,9 +26,7 @@ import time
 from pathlib import Path
 
 OVERRIDES = {
-    "weld": {"r1": 0.5, "r2": 0.6},
-    "design": {"a1": 0.65},
-    "scan": {"spacing": 0.002, "sweep_length": 0.1},
+    "scan": {"spacing": 0.0025, "sweep_length": 0.1},
     "motion": {"sample_time": 0.001},
 }
 

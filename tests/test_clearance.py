@@ -176,6 +176,57 @@ def test_a_thick_slide_hits_the_branch_pipe_and_fails_with_clearance():
     assert plan.report.clearance_m["link2"] < 0.0  # type: ignore[index]
 
 
+def _run_pipe_distance_of_the_slide(plan, t, radius):
+    """Link 2's distance from the tee's run pipe at time ``t``, from the chain's frames and a
+    finely sampled segment (independent of the solids' closed forms)."""
+    traj = plan.trajectory
+    k = int(np.argmin(np.abs(traj.t - t)))
+    frames = chain_transforms(plan.manipulator.design, traj.q[k])
+    # the slide runs from the joint-2 axis (after Tx(a1)) to the joint-4 axis (after Tz(d3))
+    j2, j4 = frames[1][:3, 3], frames[3][:3, 3]
+    weld = plan.weld
+    pts = _fine(j2, j4) - np.array([0.0, 0.0, weld.z0k])
+    u = weld.run_axis / np.linalg.norm(weld.run_axis)
+    perp = pts - (pts @ u)[:, None] * u
+    return float(np.linalg.norm(perp, axis=1).min()) - weld.r2 - radius
+
+
+def test_a_thick_slide_on_the_branch_side_hits_the_run_pipe_and_fails_with_clearance():
+    from pipescan.planning.planner import plan_scan
+
+    plan = plan_scan(_tee(bodies={"link_radius": [0.025, 0.04, 0.012]},
+                          scan={"sides": ["branch"]}))  # fmt: skip
+    hits = [v for v in plan.report.violations if v.check == "clearance"]
+    assert hits and not plan.report.ok
+    assert {(v.body, v.solid) for v in hits} == {("link2", "run")}
+    worst = min(hits, key=lambda v: v.value)
+    assert worst.value < 0.0 and "link2 from the run pipe" in worst.message
+    ref = _run_pipe_distance_of_the_slide(plan, worst.t, 0.04)
+    assert abs(worst.value - ref) < 1e-5  # the sampled reference: 1e-5 m apart at most
+    cause = [c for c in plan.report.causes if c.kind == "clearance"][0]
+    assert "inside the run pipe" in cause.hint and "link_radius[1]" in cause.hint
+
+
+def test_the_reported_clearance_is_the_smallest_over_every_sample():
+    from pipescan.planning.checks.clearance import STRIDE
+    from pipescan.planning.planner import plan_scan
+    from pipescan.planning.samples import MotionKind
+
+    plan = plan_scan(_tee(motion={"sample_time": 0.004}, scan={"sides": ["run", "branch"]}))
+    cfg, traj = plan.config, plan.trajectory
+    assert len(traj) > 20 * STRIDE
+    arm = ArmClearance.build(plan.manipulator.design, cfg.weld, cfg.part, cfg.probe, cfg.bodies,
+                             mounts_deg={s.side: s.mount_deg for s in plan.coverage.sides},
+                             min_clearance=cfg.checks.min_clearance,
+                             standoff=cfg.motion.standoff)  # fmt: skip
+    cartesian = np.array([m is MotionKind.CARTESIAN for m in traj.motions])
+    every = arm.distances(traj.q, on_surface=cartesian[traj.segment], side=traj.side)
+    assert len(np.unique(traj.side)) == 2  # both sides, two mounts
+    reported = plan.report.clearance_m
+    for i, body in enumerate(("link1", "link2", "link3", "holder")):
+        assert abs(reported[body] - every[:, i].min()) < 1e-9, body
+
+
 def test_a_retract_through_the_pipe_is_lifted_along_the_normal_first():
     m = Manipulator.default()
     weld = CircumferentialWeld(radius=0.3, z_weld=-0.3)

@@ -143,8 +143,10 @@ def plan_triggers(plan: PlanDirectory, step: float) -> Triggers:
         rows["sample"].append(i0.astype(np.int64))
     cat = {k: np.concatenate(v) if v else np.zeros(0) for k, v in rows.items() if k != "q1"}
     qs = np.concatenate(rows["q1"]) if rows["q1"] else np.zeros((0, 4))
-    return Triggers(cat["sweep"].astype(np.int64), cat["side"].astype(np.int64), cat["t"],
-                    cat["u"], cat["v"], qs, cat["sample"].astype(np.int64))  # fmt: skip
+    real = {k: np.asarray(cat[k], dtype=np.float64) for k in ("t", "u", "v")}
+    return Triggers(cat["sweep"].astype(np.int64), cat["side"].astype(np.int64), real["t"],
+                    real["u"], real["v"], np.asarray(qs, dtype=np.float64),
+                    cat["sample"].astype(np.int64))  # fmt: skip
 
 
 def _triggers_text(tr: Triggers) -> str:

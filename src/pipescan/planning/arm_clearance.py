@@ -152,9 +152,44 @@ class ArmClearance:
             out[sl] = self._distances(qa[sl], surf[sl], codes[sl])
         return out
 
+    def nearest_solids(
+        self,
+        q: ArrayLike,
+        *,
+        on_surface: ArrayLike | None = None,
+        side: ArrayLike | None = None,
+    ) -> list[tuple[str, ...]]:
+        """The solid each body is nearest to, per configuration (for messages; exact, slow).
+
+        Parameters and defaults as :meth:`distances`. Returns, per configuration, the names of
+        the solids nearest to link 1, 2, 3 and the holder (``"clamp ring"`` for the ring).
+        """
+        qa = np.asarray(q, dtype=float).reshape(-1, 4)
+        n = qa.shape[0]
+        surf = np.zeros(n, bool) if on_surface is None else np.asarray(on_surface, bool)
+        codes = np.zeros(n, np.int64) if side is None else np.asarray(side, np.int64)
+        everything = (*self.solids, self.ring)
+        each = np.full((len(everything), n, 4), np.inf)
+        for k, solid in enumerate(self.solids):
+            each[k] = self._measure(qa, surf, codes, (solid,), False)
+        each[-1] = self._measure(qa, surf, codes, (), True)
+        names = [s.name for s in everything]
+        return [tuple(names[k] for k in each[:, i].argmin(axis=0)) for i in range(n)]
+
     def _distances(
         self, qa: FloatArray, surf: NDArray[np.bool_], codes: NDArray[np.int64]
     ) -> FloatArray:
+        return self._measure(qa, surf, codes, self.solids, True)
+
+    def _measure(
+        self,
+        qa: FloatArray,
+        surf: NDArray[np.bool_],
+        codes: NDArray[np.int64],
+        solids: tuple[Solid, ...],
+        ring: bool,
+    ) -> FloatArray:
+        """Distances (n, 4) of the bodies from ``solids``, and from the ring if ``ring``."""
         n = qa.shape[0]
         out = np.full((n, 4), np.inf)
         if self.standoff > 0.0:  # within the stand-off of the part: the wedge exempt too
@@ -164,7 +199,7 @@ class ArmClearance:
         seg = link_segments(self.design, qa, r0=self.link1_start)
         for i, r in enumerate(self.link_radius):
             a, b = seg[:, i, 0], seg[:, i, 1]
-            obstacles = self.solids if i == 0 else (*self.solids, self.ring)
+            obstacles = solids if i == 0 or not ring else (*solids, self.ring)
             for solid in obstacles:
                 # refined only where it could be nearer than a solid measured before
                 d = solid.capsule_distance(a, b, r, far=np.minimum(self.far, out[:, i]))
@@ -174,7 +209,7 @@ class ArmClearance:
             if rows.size == 0:
                 continue
             centre, axes, half = self._box(qa[rows], lift, codes[rows])
-            for solid in (*self.solids, self.ring):
+            for solid in (*solids, self.ring) if ring else solids:
                 d = solid.box_distance(centre, axes, half,
                                        far=np.minimum(self.far, out[rows, 3]))  # fmt: skip
                 out[rows, 3] = np.minimum(out[rows, 3], d)

@@ -13,10 +13,10 @@ from numpy.typing import ArrayLike
 from pipescan.errors import InputError
 from pipescan.geometry.solids.base import (
     _EDGES,
+    _SIGNS,
     DEFAULT_STEP,
     FloatArray,
     Solid,
-    box_vertices,
     point_segment_2d,
     unit_vector,
 )
@@ -80,10 +80,21 @@ class Cylinder(Solid):
         step: float = DEFAULT_STEP,
         far: float | FloatArray = math.inf,
     ) -> FloatArray:
-        x, y = self._plane(box_vertices(centre, axes, half))
+        c = (np.asarray(centre, dtype=float) - self.origin) @ self.across  # (n, 2)
+        h = np.asarray(half, dtype=float).reshape(3)
+        bound = np.hypot(c[:, 0], c[:, 1]) - self.radius - float(np.linalg.norm(h))
+        rows = np.flatnonzero(bound < far)  # the rest: its bounding sphere's distance
+        if rows.size == 0:
+            return bound
+        # the box projected across the axis: its vertices' coordinates there, (m, 8, 2)
+        scaled = (np.asarray(axes, dtype=float)[rows] @ self.across) * h[:, None]
+        xy = c[rows, None, :] + np.matmul(_SIGNS, scaled)
         i, j = _EDGES[:, 0], _EDGES[:, 1]  # the twelve edges, projected across the axis
-        best = point_segment_2d(x[..., i], y[..., i], x[..., j], y[..., j]).min(axis=-1)
-        return best - self.radius
+        x, y = xy[..., 0], xy[..., 1]
+        best = point_segment_2d(x[:, i], y[:, i], x[:, j], y[:, j]).min(axis=-1)
+        out = bound.copy()
+        out[rows] = best - self.radius
+        return out
 
 
 @dataclass(frozen=True)

@@ -320,10 +320,28 @@ def _tilt(v: Violation, ctx: CauseContext) -> str:
 
 
 def _clearance(v: Violation, ctx: CauseContext) -> str:
-    depth = max(-v.value, 0.0)
-    return (f"the probe passes {1e3 * depth:.1f} mm inside the pipes during an approach or "
-            f"retract: raise MotionSpec.standoff by {_up_cm(depth):.2f} m, or a "
-            "MotionSpec.home from which the move to the part stays clear")  # fmt: skip
+    body = v.body or "the arm"
+    what = {"holder": "the probe holder"}.get(body, body)
+    near = {"run": "the run pipe", "branch": "the branch pipe", "cap": "the weld cap"}.get(
+        v.solid or "", f"the {v.solid}" if v.solid else "the part")
+    where = (f"{1e3 * -v.value:.1f} mm inside {near}" if v.value < 0.0 else
+             f"within {1e3 * v.value:.1f} mm of {near}")  # fmt: skip
+    short = v.limit - v.value
+    if not ctx.cartesian(v.segment):  # a joint-space move to or from the part
+        return (f"{what} passes {where} during an approach or retract, and no lift along the "
+                f"surface normal clears it (ChecksSpec.min_clearance = {1e3 * v.limit:.3g} mm): "
+                f"raise MotionSpec.standoff by {_up_cm(short):.2f} m, or a MotionSpec.home from "
+                "which the move to the part stays clear")  # fmt: skip
+    if body.startswith("link"):
+        i = int(body[-1]) - 1
+        fix = (f"a thinner link (BodiesSpec.link_radius[{i}] less by at least "
+               f"{1e3 * short:.1f} mm), another clamp place ('pipescan reach' maps where the "
+               "plan passes) or another design")  # fmt: skip
+    else:
+        fix = ("a smaller holder (BodiesSpec.holder_height, BodiesSpec.holder_length), a larger "
+               "ScanSpec.offset from the weld cap, or another clamp place ('pipescan reach')")
+    return (f"{what} comes {where} while scanning (ChecksSpec.min_clearance = "
+            f"{1e3 * v.limit:.3g} mm): {fix}")
 
 
 def _coverage(v: Violation, ctx: CauseContext) -> str:

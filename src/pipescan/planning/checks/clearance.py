@@ -19,16 +19,17 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import NDArray
 
 from pipescan.planning.arm_clearance import BODY_NAMES, ArmClearance
 from pipescan.planning.checks.report import Violation
-from pipescan.planning.checks.worst import Check, WorstPerSegment
+from pipescan.planning.checks.worst import Check, WorstPerSegment, worst_per_segment
 from pipescan.planning.samples import MotionKind, SampleBlock
 
-__all__ = ["CLEARANCE_TOL", "STRIDE", "ClearanceCheck", "bounded_distances"]
+__all__ = ["CLEARANCE_TOL", "STRIDE", "ClearanceCheck", "bounded_distances", "solid_phrase"]
 
 FloatArray = NDArray[np.float64]
 
@@ -40,11 +41,24 @@ STRIDE = 8
 
 
 def _levers(arm: ArmClearance, d3_max: float) -> FloatArray:
-    """Weights ``(L1, L2, 1, L4)`` of the joint displacements in the motion bound [m/rad]."""
+    """Weights of the joint displacements in each body's motion bound, shape (4, 4) [m/rad].
+
+    Row ``b`` is body ``b``'s ``(L1, L2, 1, L4)``: its points' largest distance from the pipe
+    axis (``theta1`` turns the whole arm about it), from the joint-2 axis and from the joint-4
+    axis; ``d3`` moves links 2 and 3 and the holder by as much as itself. Link 1 moves with
+    ``theta1`` alone, link 2 not with ``theta4``. A capsule's distance is its segment's less the
+    radius, so the segments' points are what move.
+    """
     d = arm.design
-    tip = (abs(d.a4) + abs(d.xk) + abs(d.yk) + abs(d.zk) + math.hypot(*arm.holder)
-           + max(arm.link_radius))  # fmt: skip
-    return np.array([abs(d.a1) + d3_max + tip, d3_max + tip, 1.0, tip])
+    a1, a4 = abs(d.a1), abs(d.a4)
+    tip = a4 + abs(d.xk) + abs(d.yk) + abs(d.zk) + math.hypot(*arm.holder)
+    reach = a1 + d3_max
+    return np.array([
+        [max(a1, abs(arm.link1_start)), 0.0, 0.0, 0.0],
+        [reach, d3_max, 1.0, 0.0],
+        [reach + a4, d3_max + a4, 1.0, a4],
+        [reach + tip, d3_max + tip, 1.0, tip],
+    ])  # fmt: skip
 
 
 def bounded_distances(
@@ -55,7 +69,7 @@ def bounded_distances(
     limit: float,
     *,
     stride: int = STRIDE,
-) -> FloatArray:
+) -> tuple[FloatArray, NDArray[np.bool_]]:
     """Each body's distance on every sample, measured or bounded from below (module text).
 
     Parameters
@@ -70,33 +84,49 @@ def bounded_distances(
 
     Returns
     -------
-    ndarray, shape (n, 4) [m]
-        Exact where the value is below ``limit`` or is a body's smallest; a lower bound
-        elsewhere.
+    distance : ndarray, shape (n, 4) [m]
+        Exact where measured, a lower bound elsewhere (never below ``limit`` there).
+    measured : ndarray of bool, shape (n,)
+        The samples measured.
     """
     n = q.shape[0]
     if n == 0:
-        return np.zeros((0, 4))
-    anchor = np.minimum((np.arange(n) + stride // 2) // stride * stride, n - 1)
-    measured = np.unique(anchor)
+        return np.zeros((0, 4)), np.zeros(0, bool)
+    index = np.arange(n)
+    anchor = np.minimum((index + stride // 2) // stride * stride, n - 1)
+    measured = np.zeros(n, bool)
+    measured[anchor] = True
     out = np.empty((n, 4))
-    out[measured] = arm.distances(q[measured], on_surface=on_surface[measured],
-                                  side=side[measured])  # fmt: skip
-    w = _levers(arm, float(np.max(np.abs(q[:, 2]))))
-    moved = np.abs(q - q[anchor]) @ w
-    bound = out[anchor] - moved[:, None]
+    rows = np.flatnonzero(measured)
+    out[rows] = arm.distances(q[rows], on_surface=on_surface[rows], side=side[rows])
+    moved = np.abs(q - q[anchor]) @ _levers(arm, float(np.max(np.abs(q[:, 2])))).T
+    bound = out[anchor] - moved
     same = (on_surface == on_surface[anchor]) & (side == side[anchor])
-    low = np.maximum(limit, out[measured].min(axis=0))
-    todo = np.flatnonzero((~same | np.any(bound < low, axis=1)) & (np.arange(n) != anchor))
-    rest = np.setdiff1d(np.arange(n), np.concatenate([measured, todo]))
-    out[rest] = bound[rest]
-    if todo.size:
-        out[todo] = arm.distances(q[todo], on_surface=on_surface[todo], side=side[todo])
-    return out
+    todo = ~measured & (~same | np.any(bound < limit, axis=1))
+    for b in range(4):  # the strides either side of each body's nearest measured sample
+        near = rows[np.argmin(out[rows, b])]
+        todo[max(0, near - stride) : near + stride + 1] = True
+    todo &= ~measured
+    out[~measured] = bound[~measured]
+    extra = np.flatnonzero(todo)
+    if extra.size:
+        out[extra] = arm.distances(q[extra], on_surface=on_surface[extra], side=side[extra])
+        measured[extra] = True
+    return out, measured
+
+
+def solid_phrase(name: str) -> str:
+    """A solid's name as a message says it (``"run"`` -> ``"the run pipe"``)."""
+    return {"run": "the run pipe", "branch": "the branch pipe", "cap": "the weld cap"}.get(
+        name, f"the {name}"
+    )
 
 
 class ClearanceCheck(Check):
     """Every body at least ``min_clearance`` off the part on every sample (check ``clearance``).
+
+    Each violation names the body (``Violation.body``) and the solid it comes nearest to there
+    (``Violation.solid``: a name of ``Weld.solids`` or ``"clamp ring"``).
 
     Parameters
     ----------
@@ -116,19 +146,36 @@ class ClearanceCheck(Check):
         self.min_clearance_m: dict[str, float | None] = dict.fromkeys(BODY_NAMES)
         self._worst = [WorstPerSegment("clearance", self.limit, f"clearance of {b} [m]")
                        for b in BODY_NAMES]  # fmt: skip
+        # per body: segment -> (excess, q, on surface, side) of its worst sample
+        self._where: list[dict[int, tuple[float, FloatArray, bool, int]]] = [
+            {} for _ in BODY_NAMES
+        ]
 
     def update(self, block: SampleBlock, motions: Sequence[MotionKind]) -> None:
         if len(block) == 0:
             return
         cartesian = np.array([m is MotionKind.CARTESIAN for m in motions], dtype=bool)
         on_surface = cartesian[block.segment]
-        d = bounded_distances(self.arm, np.asarray(block.q), on_surface,
-                              np.asarray(block.side), self.limit)  # fmt: skip
+        q, side = np.asarray(block.q), np.asarray(block.side)
+        d, measured = bounded_distances(self.arm, q, on_surface, side, self.limit)
         for i, body in enumerate(BODY_NAMES):
-            low = float(d[:, i].min())
+            low = float(d[measured, i].min())
             old = self.min_clearance_m[body]
             self.min_clearance_m[body] = low if old is None else min(old, low)
-            self._worst[i].update(block, self.limit - d[:, i] - CLEARANCE_TOL, d[:, i])
+            excess = self.limit - d[:, i] - CLEARANCE_TOL
+            self._worst[i].update(block, excess, d[:, i])
+            for k in worst_per_segment(excess, block.segment):
+                seg, e = int(block.segment[k]), float(excess[k])
+                if seg not in self._where[i] or e > self._where[i][seg][0]:
+                    self._where[i][seg] = (e, q[k].copy(), bool(on_surface[k]), int(side[k]))
 
     def violations(self) -> list[Violation]:
-        return [v for w in self._worst for v in w.violations()]
+        out = []
+        for i, body in enumerate(BODY_NAMES):
+            for v in self._worst[i].violations():
+                _, q, surf, side = self._where[i][v.segment]  # type: ignore[index]
+                solid = self.arm.nearest_solids(q, on_surface=[surf], side=[side])[0][i]
+                what = f"clearance of {body} from {solid_phrase(solid)} [m]"
+                out.append(replace(v, body=body, solid=solid,
+                                   message=v.message.replace(self._worst[i].what, what, 1)))
+        return out

@@ -101,6 +101,11 @@ class Violation:
         The station (sweep) of the coverage checks, from 0.
     u_m : float or None
         Its weld coordinate ``u`` [m].
+    body : str or None
+        The arm's body, for the clearance check (``link1``, ``link2``, ``link3``, ``holder``).
+    solid : str or None
+        The solid that body comes nearest to, for the clearance check (``run``, ``branch``,
+        ``pipe``, ``elbow``, ``cap`` or ``clamp ring``).
     """
 
     check: str
@@ -113,10 +118,12 @@ class Violation:
     side: str | None = None
     station: int | None = None
     u_m: float | None = None
+    body: str | None = None
+    solid: str | None = None
 
     def to_dict(self) -> JSONValue:
         """JSON-ready dict (``check, segment, t, value, limit, message, joint, side, station,
-        u_m``)."""
+        u_m, body, solid``)."""
         return jsonable({f.name: getattr(self, f.name) for f in fields(self)})
 
 
