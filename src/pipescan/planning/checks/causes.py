@@ -403,7 +403,8 @@ def causes_of(violations: Sequence[Violation], context: CauseContext) -> tuple[C
         One per (kind, check, joint, side of the limit), so the ``d3`` over its max and under
         its min are two causes; the ``overlap`` of every side is one; the joint rates of the
         scan are one (its worst is the rate that needs the scan timed the slowest, so its hint
-        serves them all), those of the joint-space moves another.
+        serves them all), those of the joint-space moves another; the clearance of each solid
+        is one on the scan and one on the transits.
     """
     groups: dict[tuple[str, str, str | None, bool], list[Violation]] = {}
     for v in violations:
@@ -411,6 +412,8 @@ def causes_of(violations: Sequence[Violation], context: CauseContext) -> tuple[C
         key = (kind, v.check, v.joint, _over(v) if v.check == "joint_position" else True)
         if kind == "joint_rate":  # one time scaling serves every joint and rate
             key = (kind, "", None, context.cartesian(v.segment))
+        elif kind == "clearance":  # per solid hit, the scan apart from the transits
+            key = (kind, v.check, v.solid, context.cartesian(v.segment))
         groups.setdefault(key, []).append(v)
     out = []
     for (kind, _, _, _), group in groups.items():
