@@ -5,7 +5,9 @@ from __future__ import annotations
 import csv
 import math
 
+import numpy as np
 import pytest
+from matplotlib.colors import to_rgb
 
 from pipescan.cli import main
 from pipescan.io.config import example_config
@@ -78,3 +80,30 @@ def test_tee_grid_varies_height_and_gamma_with_a_design_axis(tmp_path):
     heights = sorted({p[0] for p in points})
     assert heights[0] == pytest.approx(-0.8 - 0.4) and heights[-1] == pytest.approx(-0.8 + 0.4)
     assert study.tables_at(points[0])["scan"]["span"] <= 0.3
+
+
+def test_the_map_marks_each_cause_and_draws_a_panel_per_design_value(tmp_path, monkeypatch):
+    import pipescan.plotting.reach_map as reach_map
+
+    figures = []
+    monkeypatch.setattr(reach_map, "save_figure", lambda fig, path: figures.append(fig) or path)
+    x = [-1.0, -0.9, -0.8, -1.0, -0.9, -0.8]
+    ok = [False, True, False, False, True, True]
+    causes = ["out_of_reach", "", "clearance", "motion.home = [...]: puts holder ...", "", ""]
+    reach_map.save_reach_map(tmp_path / "m.png", x, ok, y=[0.0] * 6, own=(-0.9, 0.0),
+                             x_label="weld.z0k [m]", y_label="weld.gamma [rad]", causes=causes,
+                             panel=[0.4, 0.4, 0.4, 0.5, 0.5, 0.5], panel_label="design.a1",
+                             own_panel=0.4)  # fmt: skip
+    (fig,) = figures
+    shown = [ax for ax in fig.axes if ax.get_visible()]
+    assert [ax.get_title() for ax in shown] == ["design.a1 = 0.4", "design.a1 = 0.5"]
+    first = {tuple(np.round(c.get_offsets()[0], 6)): c for c in shown[0].collections}
+    # the out-of-reach placement a red cross, the clearance one an orange triangle
+    assert first[(-1.0, 0.0)].get_facecolor()[0][:3] == pytest.approx(to_rgb("tab:red"))
+    assert first[(-0.8, 0.0)].get_facecolor()[0][:3] == pytest.approx(to_rgb("tab:orange"))
+    second = {tuple(np.round(c.get_offsets()[0], 6)): c for c in shown[1].collections}
+    assert second[(-1.0, 0.0)].get_facecolor()[0][:3] == pytest.approx(to_rgb("tab:gray"))
+    rings = [c for ax in shown for c in ax.collections if len(c.get_facecolor()) == 0]
+    assert len(rings) == 1  # the config's own placement, on its own panel only
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert "fails: out of reach" in labels and "fails: clearance" in labels

@@ -36,7 +36,8 @@ def register(sub: argparse._SubParsersAction) -> None:
             "the config's own placement passes; 1: it does not; 2: bad input."
         ),
     )
-    p.add_argument("config", metavar="CONFIG", help="the plan config (TOML)")
+    p.add_argument("config", nargs="?", metavar="CONFIG",
+                   help="the plan config (TOML); the built-in default without it")  # fmt: skip
     p.add_argument("-o", "--out", default="pipescan-reach", metavar="DIR",
                    help="output directory (default: pipescan-reach)")  # fmt: skip
     p.add_argument("--workers", type=_positive, metavar="N",
@@ -102,6 +103,11 @@ def _line(text: str) -> str:
     return one_line(text, 200)
 
 
+def _labelled(column: str) -> str:
+    """An axis label: the column with its unit where known."""
+    return f"{column} [rad]" if column == "weld.gamma" else column
+
+
 def _csv_text(columns: tuple[str, ...], rows: list[tuple[tuple[float, ...], bool, str]]) -> str:
     import csv
     import io
@@ -120,6 +126,7 @@ def _reach(args: argparse.Namespace) -> int:
     from pipescan.io.atomic import atomic_write_text
     from pipescan.io.config import config_from_dict
     from pipescan.io.config.reach_grid import reach_study
+    from pipescan.planning.checks.causes import CAUSE_KINDS
     from pipescan.plotting.reach_map import save_reach_map
 
     study = reach_study(args.config, args.design, half_range=args.half_range, steps=args.steps)
@@ -146,9 +153,15 @@ def _reach(args: argparse.Namespace) -> int:
     second = study.axes[1] if len(study.axes) > 1 else None
     y = None if second is None else [v[len(first.columns)] for v in placements]
     own_y = None if second is None else own[len(first.columns)]
+    third = study.axes[2] if len(study.axes) > 2 else None
+    at = len(first.columns) + (0 if second is None else len(second.columns))
     save_reach_map(out / "reach.png", x, [r[0] for r in results], y=y, own=(own[0], own_y),
                    x_label=f"{first.columns[0]} [m]",
-                   y_label="" if second is None else second.columns[0])  # fmt: skip
+                   y_label="" if second is None else _labelled(second.columns[0]),
+                   causes=[cause if cause in CAUSE_KINDS else "" for _, cause in results],
+                   panel=None if third is None else [v[at] for v in placements],
+                   panel_label="" if third is None else third.columns[0],
+                   own_panel=None if third is None else own[at])  # fmt: skip
     passing = sum(ok for ok, _ in results)
     own_text = "passes" if own_result[0] else f"fails ({own_result[1]})"
     print(f"{passing} of {len(results)} placements pass; the config's own placement "

@@ -32,7 +32,7 @@ from pathlib import Path
 
 from pipescan.errors import ConfigError, InputError
 
-from .files import _read_config_file
+from .files import _data_text, _read_config_file
 from .keys import KEYS, Shape, weld_keys
 
 __all__ = [
@@ -192,13 +192,14 @@ def _weld_default(weld_type: str, key: str) -> float:
 
 
 def reach_study(
-    path: str | Path,
+    path: str | Path | None,
     design: str | None = None,
     *,
     half_range: float = POSITION_RANGE_M,
     steps: int = POSITION_STEPS,
 ) -> ReachStudy:
-    """The study of the config file at ``path``, with an optional ``KEY=LO:HI:N`` design grid.
+    """The study of the config file at ``path`` (None: the built-in default), with an optional
+    ``KEY=LO:HI:N`` design grid.
 
     ``half_range`` [m] and ``steps`` set the clamp positions: the config's own +- half_range.
 
@@ -209,11 +210,12 @@ def reach_study(
     InputError
         A malformed design grid.
     """
-    p = Path(path)
+    source = "<built-in default>" if path is None else str(path)
     try:
-        data = tomllib.loads(_read_config_file(p))
+        data = tomllib.loads(_data_text("default.toml") if path is None
+                             else _read_config_file(Path(path)))  # fmt: skip
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError("", f"{p}: not valid TOML: {str(exc)[:200]}") from None
+        raise ConfigError("", f"{source}: not valid TOML: {str(exc)[:200]}") from None
     tables = {k: dict(v) for k, v in data.items() if isinstance(v, dict)}
     weld_type = tables.get("weld", {}).get("type")
     if weld_type not in _POSITION:
@@ -247,4 +249,4 @@ def reach_study(
         extra["scan.start_angle"] = start
     else:
         scan["span"] = min(_number(tables, "scan", "span", STUDY_SPAN_RAD), STUDY_SPAN_RAD)
-    return ReachStudy(tables, tuple(axes), str(p), extra or None)
+    return ReachStudy(tables, tuple(axes), source, extra or None)
