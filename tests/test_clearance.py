@@ -238,7 +238,7 @@ def test_a_retract_through_the_pipe_is_lifted_along_the_normal_first():
     q_standoff = np.asarray(m.inverse([0.32, 0.0, -0.3, math.pi], near=[0, 3.0, 0.3, 0.0]))
     home = np.array([0.0, 3.5347374890075924, 0.2751538135675721, -1.9976385512465682])
 
-    def plain(a, b):
+    def plain(a, b, posture=None):
         return [joint_move(a, b, *lim)]
 
     assert not guard.clear(plain(q_standoff, home))  # the straight move passes too near
@@ -289,3 +289,27 @@ def test_clearance_causes_split_by_solid_and_by_scan_or_transit():
     assert "link3 comes 2.0 mm inside the clamp ring while scanning" in found[1].hint
     assert "link_radius[2] less by at least 7.0 mm" in found[1].hint
     assert "probe holder comes within 4.0 mm of the run pipe" in found[2].hint
+
+
+def test_where_turning_in_the_home_posture_hits_the_run_pipe_the_turn_is_made_tucked():
+    from pipescan.planning.planner import plan_scan
+    from pipescan.planning.samples import KIND_CODES, SegmentKind
+
+    # a tee nearly as wide as its run pipe: the home posture, clear at its own azimuth, dips
+    # into the run pipe a quarter turn away, where this scan starts
+    plan = plan_scan(_tee(weld={"r1": 0.5, "r2": 0.6}, design={"a1": 0.65},
+                          scan={"sides": ["run"], "start_angle": 2.0, "span": 0.3,
+                                "spacing": 0.008}))  # fmt: skip
+    cfg, traj = plan.config, plan.trajectory
+    arm = ArmClearance.build(plan.manipulator.design, cfg.weld, cfg.part, cfg.probe, cfg.bodies)
+    home = np.asarray(cfg.motion.home)
+    turn = np.column_stack([np.linspace(home[0], 2.0, 50), np.tile(home[1:], (50, 1))])
+    assert arm.distances(turn).min() < -0.05  # the plain transit's turn: 5 cm deep at least
+    assert not [v for v in plan.report.violations if v.check == "clearance"]
+    assert plan.report.clearance_m["holder"] >= 0.005  # type: ignore[index]
+    approach = np.flatnonzero(traj.kind == KIND_CODES.index(SegmentKind.APPROACH))
+    q = traj.q[approach]
+    # half way round, theta1 turns with the slide horizontal and drawn in, the last link out
+    k = int(np.argmin(np.abs(q[:, 0] - 0.5 * (home[0] + 2.0))))
+    assert abs(q[k, 0] - 0.5 * (home[0] + 2.0)) < 0.05
+    np.testing.assert_allclose(q[k, 1:], [math.pi / 2, 0.06, -math.pi / 2], atol=1e-6)

@@ -37,7 +37,7 @@ from pipescan.planning.scan_spec import ScanSpec
 from pipescan.planning.speed_limit import Quantity
 from pipescan.planning.timeline import CartesianPiece, Piece
 from pipescan.planning.trajectory import Trajectory, collect_trajectory
-from pipescan.planning.transit import TransitGuard
+from pipescan.planning.transit import TransitGuard, tucked_posture
 
 __all__ = ["Plan", "StreamedPlan", "SampleBudget", "memory_budget", "plan_scan", "stream_plan",
            "spacing_summary", "slowdown_entries", "acquisition_summary"]  # fmt: skip
@@ -216,7 +216,8 @@ def _run(
                                  standoff=config.motion.standoff)  # fmt: skip
         checks = PlanChecks(manipulator, config.checks, config.motion.sample_time, arm,
                             config.motion)  # fmt: skip
-        guard = TransitGuard(manipulator, arm, config.checks.min_clearance)
+        guard = TransitGuard(manipulator, arm, config.checks.min_clearance,
+                             tuck=tucked_posture(manipulator.limits, config.checks.min_d3))
         if remounts is None:  # a remount where the probe's mount changes between sides
             mounts = [side.mount_deg for side in coverage.sides]
             remounts = [i > 0 and mounts[i] != mounts[i - 1] for i in range(len(mounts))]

@@ -174,16 +174,22 @@ def _transit_moves(
     ``theta1`` turns alone while the arm holds the home posture (``theta2, d3, theta4`` of
     ``home``, which parks the probe clear of the work), and the posture changes at a fixed
     azimuth: for the approach (``theta1_first``) turn first, then change the posture; for the
-    retract the reverse. Moves of zero length are left out; when both are (the stand-off pose is
-    ``home`` itself), the one direct move is kept so that the segment list stays the same shape.
+    retract the reverse (the same waypoints either way, the turn made in the turn posture).
+    Moves of zero length are left out; when all are (the stand-off pose is ``home`` itself),
+    the one direct move is kept so that the segment list stays the same shape.
     With a ``guard`` (and the inward ``normal`` at the stand-off's foot), a transit that would
     come too near the part is lifted along the normal first
     (:func:`pipescan.planning.transit.clear_transit`).
     """
 
-    def plain(a: FloatArray, b: FloatArray) -> list[MotionProfile]:
-        via = np.concatenate([[b[0] if theta1_first else a[0]], home[1:]])
-        waypoints = [np.asarray(a, dtype=float), via, np.asarray(b, dtype=float)]
+    def plain(
+        a: FloatArray, b: FloatArray, posture: FloatArray | None = None
+    ) -> list[MotionProfile]:
+        # a -> the turn posture at a's azimuth -> turned to b's azimuth -> b; with the home
+        # posture, one of the first two moves is of zero length and left out
+        held = home[1:] if posture is None else np.asarray(posture, dtype=float)
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        waypoints = [a, np.concatenate([[a[0]], held]), np.concatenate([[b[0]], held]), b]
         moves = [
             joint_move(p, r, *limits)
             for p, r in zip(waypoints[:-1], waypoints[1:], strict=True)
