@@ -102,7 +102,7 @@ def test_tilt_is_measured_where_defined(make_block, split):
 
 class _Floor:
     """Bodies whose distance from the part is ``d3 - z0`` (1-Lipschitz in ``d3``), the holder's
-    ``contact`` more while on the surface."""
+    ``contact`` more while on the surface; every body nearest to the one solid, "floor"."""
 
     def __init__(self, z0: float, contact: float = 0.0) -> None:
         from pipescan.kinematics import Design
@@ -110,6 +110,10 @@ class _Floor:
         self.z0, self.contact = z0, contact
         self.design = Design()
         self.holder, self.link_radius = (0.03, 0.02, 0.04), (0.02, 0.02, 0.02)
+        self.link1_start = 0.2
+
+    def nearest_solids(self, q, *, on_surface=None, side=None):
+        return [("floor",) * 4 for _ in np.asarray(q).reshape(-1, 4)]
 
     def distances(self, q, *, on_surface=None, side=None):
         d = np.repeat((np.asarray(q)[:, 2] - self.z0)[:, None], 4, axis=1)
@@ -132,7 +136,9 @@ def test_clearance_on_every_sample_of_every_body(make_block, split):
         "link3": pytest.approx(-0.5),
         "holder": pytest.approx(-0.02),
     }
-    holder = [(v.segment, v.t, v.value) for v in check.violations() if "holder" in v.message]
+    holder = [(v.segment, v.t, v.value) for v in check.violations() if v.body == "holder"]
+    assert {v.solid for v in check.violations()} == {"floor"}
+    assert all("from the floor" in v.message for v in check.violations())
     assert holder == [(0, pytest.approx(5 * TS), pytest.approx(-0.02)),
                       (2, pytest.approx(25 * TS), pytest.approx(0.003))]  # fmt: skip
     assert len(check.violations()) == 3 * 3 + 2

@@ -207,7 +207,7 @@ def test_a_thick_slide_on_the_branch_side_hits_the_run_pipe_and_fails_with_clear
     assert "inside the run pipe" in cause.hint and "link_radius[1]" in cause.hint
 
 
-def test_the_reported_clearance_is_the_smallest_over_every_sample():
+def test_the_reported_clearance_is_close_to_the_smallest_over_every_sample():
     from pipescan.planning.checks.clearance import STRIDE
     from pipescan.planning.planner import plan_scan
     from pipescan.planning.samples import MotionKind
@@ -224,7 +224,9 @@ def test_the_reported_clearance_is_the_smallest_over_every_sample():
     assert len(np.unique(traj.side)) == 2  # both sides, two mounts
     reported = plan.report.clearance_m
     for i, body in enumerate(("link1", "link2", "link3", "holder")):
-        assert abs(reported[body] - every[:, i].min()) < 1e-9, body
+        # the smallest of the samples measured: never below the smallest of all, and within
+        # the little the distance dips between two measured samples of a smooth motion
+        assert every[:, i].min() - 1e-12 <= reported[body] <= every[:, i].min() + 1e-6, body
 
 
 def test_a_retract_through_the_pipe_is_lifted_along_the_normal_first():
@@ -313,3 +315,26 @@ def test_where_turning_in_the_home_posture_hits_the_run_pipe_the_turn_is_made_tu
     k = int(np.argmin(np.abs(q[:, 0] - 0.5 * (home[0] + 2.0))))
     assert abs(q[k, 0] - 0.5 * (home[0] + 2.0)) < 0.05
     np.testing.assert_allclose(q[k, 1:], [math.pi / 2, 0.06, -math.pi / 2], atol=1e-6)
+
+
+def test_the_clearance_check_is_the_same_however_a_real_plan_is_cut(split):
+    from pipescan.planning.checks.clearance import ClearanceCheck
+    from pipescan.planning.planner import plan_scan
+
+    plan = plan_scan(_tee(bodies={"link_radius": [0.025, 0.03, 0.012]}))  # the slide hits
+    cfg, traj = plan.config, plan.trajectory
+    arm = ArmClearance.build(plan.manipulator.design, cfg.weld, cfg.part, cfg.probe, cfg.bodies,
+                             mounts_deg={s.side: s.mount_deg for s in plan.coverage.sides},
+                             min_clearance=0.005, standoff=cfg.motion.standoff)  # fmt: skip
+
+    def fed(sizes):
+        check = ClearanceCheck(arm, 0.005)
+        for block in split(traj, sizes):
+            check.update(block, traj.motions)
+        return check.min_clearance_m, check.violations()
+
+    whole = fed([len(traj)])
+    assert whole[1] and whole[0]["link2"] < 0.0  # type: ignore[operator]
+    assert whole[0] == plan.report.clearance_m
+    for sizes in ([1, 5, 3, 700], [37] * 200, [8] * 40 + [1001]):
+        assert fed(sizes) == whole

@@ -1,25 +1,27 @@
 """The clearance check: every body of the arm stays ``min_clearance`` off the part on every sample.
 
 The bodies and solids are :class:`~pipescan.planning.arm_clearance.ArmClearance`'s. Samples
-are measured in strides: every ``stride``-th sample of a block exactly, and each sample between
-by a bound, the distance of its stride's measured sample less the most any point of the arm can
+are measured in strides: every ``stride``-th sample of the plan exactly, and each sample after
+it, up to the next, by a bound: the measured distance less the most any point of that body can
 have moved between the two configurations,
 
     |dp| <= L1 |d theta1| + L2 |d theta2| + |d d3| + L4 |d theta4|,
 
 with ``L1`` the largest distance of a body point from the pipe axis, ``L2`` and ``L4`` from the
 joint-2 and joint-4 axes (a point moves at most its lever arm times the angle; the triangle
-inequality adds the joints). Where a bound falls below ``min_clearance``, or below the
-smallest distance measured of that body so far in the block, the sample is measured exactly
-too. So the check misses no sample closer than ``min_clearance``, and each body's reported
-minimum is a measured one.
+inequality adds the joints). Where a bound falls below ``min_clearance``, or the probe goes on
+or off the surface or changes side since the measured sample, the sample is measured exactly
+too. So the check misses no sample closer than ``min_clearance``, each violation is a measured
+sample, and each body's reported minimum is the smallest measured one. Which samples are
+measured depends on the plan alone, not on how its samples are cut into blocks, so neither
+does the report.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -29,7 +31,9 @@ from pipescan.planning.checks.report import Violation
 from pipescan.planning.checks.worst import Check, WorstPerSegment, worst_per_segment
 from pipescan.planning.samples import MotionKind, SampleBlock
 
-__all__ = ["CLEARANCE_TOL", "STRIDE", "ClearanceCheck", "bounded_distances", "solid_phrase"]
+__all__ = [
+    "CLEARANCE_TOL", "STRIDE", "Anchor", "ClearanceCheck", "bounded_distances", "solid_phrase",
+]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 
@@ -40,8 +44,9 @@ CLEARANCE_TOL = 1e-9
 STRIDE = 8
 
 
-def _levers(arm: ArmClearance, d3_max: float) -> FloatArray:
-    """Weights of the joint displacements in each body's motion bound, shape (4, 4) [m/rad].
+def _levers(arm: ArmClearance) -> tuple[FloatArray, FloatArray]:
+    """Weights of the joint displacements in each body's motion bound: ``W0 + D W1``, shapes
+    (4, 4) each [m/rad], for a slide no longer than ``D`` [m] between the two configurations.
 
     Row ``b`` is body ``b``'s ``(L1, L2, 1, L4)``: its points' largest distance from the pipe
     axis (``theta1`` turns the whole arm about it), from the joint-2 axis and from the joint-4
@@ -52,13 +57,26 @@ def _levers(arm: ArmClearance, d3_max: float) -> FloatArray:
     d = arm.design
     a1, a4 = abs(d.a1), abs(d.a4)
     tip = a4 + abs(d.xk) + abs(d.yk) + abs(d.zk) + math.hypot(*arm.holder)
-    reach = a1 + d3_max
-    return np.array([
+    w0 = np.array([
         [max(a1, abs(arm.link1_start)), 0.0, 0.0, 0.0],
-        [reach, d3_max, 1.0, 0.0],
-        [reach + a4, d3_max + a4, 1.0, a4],
-        [reach + tip, d3_max + tip, 1.0, tip],
+        [a1, 0.0, 1.0, 0.0],
+        [a1 + a4, a4, 1.0, a4],
+        [a1 + tip, tip, 1.0, tip],
     ])  # fmt: skip
+    w1 = np.array([[0.0, 0.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0],
+                   [1.0, 1.0, 0.0, 0.0]])  # fmt: skip
+    return w0, w1
+
+
+@dataclass(frozen=True)
+class Anchor:
+    """A measured sample that the next samples are bounded from: its configuration (4,), where
+    the probe was, its side code and its bodies' distances (4,) [m]."""
+
+    q: FloatArray
+    on_surface: bool
+    side: int
+    distance: FloatArray
 
 
 def bounded_distances(
@@ -69,8 +87,14 @@ def bounded_distances(
     limit: float,
     *,
     stride: int = STRIDE,
-) -> tuple[FloatArray, NDArray[np.bool_]]:
+    offset: int = 0,
+    carry: Anchor | None = None,
+) -> tuple[FloatArray, NDArray[np.bool_], Anchor | None]:
     """Each body's distance on every sample, measured or bounded from below (module text).
+
+    The samples measured depend on the samples alone, not on how they are cut into blocks:
+    every ``stride``-th of the plan (by its index ``offset + i``), each sample between bounded
+    from the last of those before it (``carry``, from the block before, for the block's first).
 
     Parameters
     ----------
@@ -81,6 +105,11 @@ def bounded_distances(
     limit : float [m]
         Samples whose bound is below it are measured.
     stride : int
+    offset : int
+        The plan's index of the first sample.
+    carry : Anchor, optional
+        The last sample of the plan before ``offset`` with an index a multiple of ``stride``
+        (None: the first sample is measured and bounds the next).
 
     Returns
     -------
@@ -88,31 +117,44 @@ def bounded_distances(
         Exact where measured, a lower bound elsewhere (never below ``limit`` there).
     measured : ndarray of bool, shape (n,)
         The samples measured.
+    carry : Anchor or None
+        The anchor to pass with the next block.
     """
     n = q.shape[0]
     if n == 0:
-        return np.zeros((0, 4)), np.zeros(0, bool)
-    index = np.arange(n)
-    anchor = np.minimum((index + stride // 2) // stride * stride, n - 1)
-    measured = np.zeros(n, bool)
-    measured[anchor] = True
+        return np.zeros((0, 4)), np.zeros(0, bool), carry
+    own = (offset + np.arange(n)) % stride == 0
+    if carry is None:
+        own[0] = True
+    rows = np.flatnonzero(own)
     out = np.empty((n, 4))
-    rows = np.flatnonzero(measured)
     out[rows] = arm.distances(q[rows], on_surface=on_surface[rows], side=side[rows])
-    moved = np.abs(q - q[anchor]) @ _levers(arm, float(np.max(np.abs(q[:, 2])))).T
-    bound = out[anchor] - moved
-    same = (on_surface == on_surface[anchor]) & (side == side[anchor])
-    todo = ~measured & (~same | np.any(bound < limit, axis=1))
-    for b in range(4):  # the strides either side of each body's nearest measured sample
-        near = rows[np.argmin(out[rows, b])]
-        todo[max(0, near - stride) : near + stride + 1] = True
-    todo &= ~measured
-    out[~measured] = bound[~measured]
-    extra = np.flatnonzero(todo)
-    if extra.size:
-        out[extra] = arm.distances(q[extra], on_surface=on_surface[extra], side=side[extra])
-        measured[extra] = True
-    return out, measured
+    # the anchor of each sample: the last own one at or before it, else the carried one (row n)
+    anchor = np.maximum.accumulate(np.where(own, np.arange(n), -1))
+    anchor[anchor < 0] = n
+    if carry is None:
+        qx, sx, cx, dx = q, on_surface, side, out
+    else:
+        qx = np.vstack([q, carry.q[None]])
+        sx = np.append(on_surface, carry.on_surface)
+        cx = np.append(side, carry.side)
+        dx = np.vstack([out, carry.distance[None]])
+    step = np.abs(q - qx[anchor])
+    slide = np.maximum(np.abs(q[:, 2]), np.abs(qx[anchor, 2]))[:, None]
+    w0, w1 = _levers(arm)
+    bound = dx[anchor] - (step @ w0.T + slide * (step @ w1.T))
+    same = (on_surface == sx[anchor]) & (side == cx[anchor])
+    measured = own.copy()
+    todo = np.flatnonzero(~own & (~same | np.any(bound < limit, axis=1)))
+    out[~own] = bound[~own]
+    if todo.size:
+        out[todo] = arm.distances(q[todo], on_surface=on_surface[todo], side=side[todo])
+        measured[todo] = True
+    if rows.size == 0:  # no sample of this block starts a stride
+        return out, measured, carry
+    last = rows[-1]
+    return out, measured, Anchor(q[last].copy(), bool(on_surface[last]), int(side[last]),
+                                 out[last].copy())  # fmt: skip
 
 
 def solid_phrase(name: str) -> str:
@@ -150,6 +192,7 @@ class ClearanceCheck(Check):
         self._where: list[dict[int, tuple[float, FloatArray, bool, int]]] = [
             {} for _ in BODY_NAMES
         ]
+        self._carry: Anchor | None = None
 
     def update(self, block: SampleBlock, motions: Sequence[MotionKind]) -> None:
         if len(block) == 0:
@@ -157,11 +200,13 @@ class ClearanceCheck(Check):
         cartesian = np.array([m is MotionKind.CARTESIAN for m in motions], dtype=bool)
         on_surface = cartesian[block.segment]
         q, side = np.asarray(block.q), np.asarray(block.side)
-        d, measured = bounded_distances(self.arm, q, on_surface, side, self.limit)
+        d, measured, self._carry = bounded_distances(self.arm, q, on_surface, side, self.limit,
+                                                     offset=block.start, carry=self._carry)
         for i, body in enumerate(BODY_NAMES):
-            low = float(d[measured, i].min())
-            old = self.min_clearance_m[body]
-            self.min_clearance_m[body] = low if old is None else min(old, low)
+            if measured.any():
+                low = float(d[measured, i].min())
+                old = self.min_clearance_m[body]
+                self.min_clearance_m[body] = low if old is None else min(old, low)
             excess = self.limit - d[:, i] - CLEARANCE_TOL
             self._worst[i].update(block, excess, d[:, i])
             for k in worst_per_segment(excess, block.segment):
