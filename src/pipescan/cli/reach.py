@@ -103,11 +103,6 @@ def _line(text: str) -> str:
     return one_line(text, 200)
 
 
-def _labelled(column: str) -> str:
-    """An axis label: the column with its unit where known."""
-    return f"{column} [rad]" if column == "weld.gamma" else column
-
-
 def _csv_text(columns: tuple[str, ...], rows: list[tuple[tuple[float, ...], bool, str]]) -> str:
     import csv
     import io
@@ -125,7 +120,7 @@ def _reach(args: argparse.Namespace) -> int:
     from pipescan.errors import InputError
     from pipescan.io.atomic import atomic_write_text
     from pipescan.io.config import config_from_dict
-    from pipescan.io.config.reach_grid import reach_study
+    from pipescan.io.config.reach_grid import axis_label, reach_study
     from pipescan.planning.checks.causes import CAUSE_KINDS
     from pipescan.plotting.reach_map import save_reach_map
 
@@ -156,8 +151,8 @@ def _reach(args: argparse.Namespace) -> int:
     third = study.axes[2] if len(study.axes) > 2 else None
     at = len(first.columns) + (0 if second is None else len(second.columns))
     save_reach_map(out / "reach.png", x, [r[0] for r in results], y=y, own=(own[0], own_y),
-                   x_label=f"{first.columns[0]} [m]",
-                   y_label="" if second is None else _labelled(second.columns[0]),
+                   x_label=axis_label(first.columns[0]),
+                   y_label="" if second is None else axis_label(second.columns[0]),
                    causes=[cause if cause in CAUSE_KINDS else "" for _, cause in results],
                    panel=None if third is None else [v[at] for v in placements],
                    panel_label="" if third is None else third.columns[0],

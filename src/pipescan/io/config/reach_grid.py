@@ -36,6 +36,7 @@ from .files import _data_text, _read_config_file
 from .keys import KEYS, Shape, weld_keys
 
 __all__ = [
+    "axis_label",
     "POSITION_RANGE_M",
     "POSITION_STEPS",
     "GAMMA_STEPS",
@@ -189,6 +190,15 @@ def _weld_default(weld_type: str, key: str) -> float:
         if k.name == key and isinstance(k.default, int | float):
             return float(k.default)
     raise ConfigError(f"weld.{key}", "is required for a reach study")
+
+
+def axis_label(column: str) -> str:
+    """A map axis's label: the column with its unit where the study knows it (the clamp
+    positions in metres, the tee's ``gamma`` in radians)."""
+    if column == "weld.gamma":
+        return f"{column} [rad]"
+    positions = {f"weld.{k}" for keys in _POSITION.values() for k in keys}
+    return f"{column} [m]" if column in positions else column
 
 
 def reach_study(
