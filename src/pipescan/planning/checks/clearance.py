@@ -1,7 +1,8 @@
 """The clearance check: every body of the arm stays ``min_clearance`` off the part on every sample.
 
 The bodies and solids are :class:`~pipescan.planning.arm_clearance.ArmClearance`'s. Samples
-are measured in strides: every ``stride``-th sample of the plan exactly, and each sample after
+are measured in strides (:func:`stride_for`: every 32 ms of the grid or so): every
+``stride``-th sample of the plan exactly, and each sample after
 it, up to the next, by a bound: the measured distance less the most any point of that body can
 have moved between the two configurations,
 
@@ -32,7 +33,8 @@ from pipescan.planning.checks.worst import Check, WorstPerSegment, worst_per_seg
 from pipescan.planning.samples import MotionKind, SampleBlock
 
 __all__ = [
-    "CLEARANCE_TOL", "STRIDE", "Anchor", "ClearanceCheck", "bounded_distances", "solid_phrase",
+    "CLEARANCE_TOL", "STRIDE", "STRIDE_TIME", "stride_for", "Anchor", "ClearanceCheck",
+    "bounded_distances", "solid_phrase",
 ]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
@@ -40,8 +42,18 @@ FloatArray = NDArray[np.float64]
 #: How far [m] below ``min_clearance`` a body may come before the check reports it (rounding).
 CLEARANCE_TOL = 1e-9
 
-#: Every how many samples the bodies are measured exactly.
+#: Every how many samples the bodies are measured exactly, by default.
 STRIDE = 8
+
+#: The time [s] between measured samples on a plan's grid (:func:`stride_for`).
+STRIDE_TIME = 0.032
+
+
+def stride_for(sample_time: float) -> int:
+    """Every how many samples of a grid of ``sample_time`` [s] the bodies are measured: one
+    every :data:`STRIDE_TIME` or so (8 on the default 4 ms grid, 32 on a 1 ms one), the arm
+    moving about as far between them on any grid."""
+    return max(1, round(STRIDE_TIME / sample_time)) if sample_time > 0 else STRIDE
 
 
 def _levers(arm: ArmClearance) -> tuple[FloatArray, FloatArray]:
@@ -174,6 +186,8 @@ class ClearanceCheck(Check):
     ----------
     arm : ArmClearance
     min_clearance : float [m]
+    stride : int
+        Every how many samples the bodies are measured (:func:`stride_for`).
 
     Attributes
     ----------
@@ -182,9 +196,10 @@ class ClearanceCheck(Check):
         [m]; None before any.
     """
 
-    def __init__(self, arm: ArmClearance, min_clearance: float) -> None:
+    def __init__(self, arm: ArmClearance, min_clearance: float, *, stride: int = STRIDE) -> None:
         self.arm = arm
         self.limit = float(min_clearance)
+        self.stride = int(stride)
         self.min_clearance_m: dict[str, float | None] = dict.fromkeys(BODY_NAMES)
         self._worst = [WorstPerSegment("clearance", self.limit, f"clearance of {b} [m]")
                        for b in BODY_NAMES]  # fmt: skip
@@ -201,7 +216,8 @@ class ClearanceCheck(Check):
         on_surface = cartesian[block.segment]
         q, side = np.asarray(block.q), np.asarray(block.side)
         d, measured, self._carry = bounded_distances(self.arm, q, on_surface, side, self.limit,
-                                                     offset=block.start, carry=self._carry)
+                                                     stride=self.stride, offset=block.start,
+                                                     carry=self._carry)
         for i, body in enumerate(BODY_NAMES):
             if measured.any():
                 low = float(d[measured, i].min())

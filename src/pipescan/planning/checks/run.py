@@ -7,7 +7,7 @@ from collections.abc import Mapping, Sequence
 from pipescan.kinematics.manipulator import Manipulator
 from pipescan.planning.arm_clearance import ArmClearance
 from pipescan.planning.checks.causes import CauseContext, causes_of
-from pipescan.planning.checks.clearance import ClearanceCheck
+from pipescan.planning.checks.clearance import ClearanceCheck, stride_for
 from pipescan.planning.checks.coverage import coverage_violations
 from pipescan.planning.checks.joints import JointPositionCheck, joint_rate_checks
 from pipescan.planning.checks.margins import SingularityCheck
@@ -61,7 +61,8 @@ class PlanChecks:
         self.singularity = SingularityCheck(manipulator.design, checks.min_d3, checks.min_rho)
         self.tilt = TiltCheck(checks.tilt_limit_deg)
         self.clearance = (None if clearance is None
-                          else ClearanceCheck(clearance, checks.min_clearance))  # fmt: skip
+                          else ClearanceCheck(clearance, checks.min_clearance,
+                                              stride=stride_for(sample_time)))  # fmt: skip
         self.samples = 0
 
     @property
