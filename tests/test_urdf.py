@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import xml.etree.ElementTree as ET
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -131,7 +132,16 @@ def test_write_urdf_is_atomic_and_cli(tmp_path, capsys):
     assert main(["urdf", "-o", str(out)]) == 0
     assert "wrote" in capsys.readouterr().out
     m = Manipulator.default()
-    assert out.read_text(encoding="utf-8") == urdf_from_design(m.design, m.limits)
+    # the default manipulator's joints, limits and visuals, and the bodies' collision geometry
+    root = ET.fromstring(out.read_text(encoding="utf-8"))
+    collisions = sum(len(link.findall("collision")) for link in root.iter("link"))
+    assert collisions == 1 + 3 * 3 + 1  # the ring, three capsules, the holder box
+    for link in root.iter("link"):
+        for col in link.findall("collision"):
+            link.remove(col)
+    plain = ET.fromstring(urdf_from_design(m.design, m.limits))
+    assert ET.canonicalize(ET.tostring(root), strip_text=True) == ET.canonicalize(
+        ET.tostring(plain), strip_text=True)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["robot.urdf"]  # no temp files left
     assert main(["urdf", "-o", "-"]) == 0
     assert capsys.readouterr().out.startswith("<?xml")

@@ -3,14 +3,21 @@
 from __future__ import annotations
 
 import io
+import re
 
 import numpy as np
 import pytest
+from bodies_ref import holder_corners_from_chain, same_points
+from conftest import small_config_text
 
+from pipescan.cli import main
+from pipescan.geometry.welds import Side
 from pipescan.io.config import config_from_text, example_config
 from pipescan.io.urdf import urdf_from_design
 from pipescan.kinematics.bodies import link_segments
 from pipescan.planning.arm_clearance import ArmClearance
+from pipescan.planning.planner import stream_plan
+from pipescan.planning.samples import SIDE_CODES
 
 yourdfpy = pytest.importorskip("yourdfpy")
 
@@ -97,3 +104,126 @@ def test_the_holder_is_the_box(q, mount):
     for (h1, u1), (h2, u2) in zip(mine, theirs, strict=True):
         assert h1 == pytest.approx(h2)
         assert abs(float(np.dot(u1, u2))) == pytest.approx(1.0)
+
+
+def test_the_clamp_ring_is_the_ring_solid():
+    config, arm, robot = _model()
+    shapes = _shapes(robot, Q[1], "base_link")
+    assert len(shapes) == 1 and shapes[0][0].cylinder is not None
+    cyl, pose = shapes[0][0].cylinder, shapes[0][1]
+    # the config's ring: outside the clamped pipe by its thickness, its width centred on Z = 0
+    thickness, width = config.bodies.clamp_ring
+    assert cyl.radius == pytest.approx(config.weld.clamped_radius + thickness)
+    assert cyl.length == pytest.approx(width)
+    np.testing.assert_allclose(pose[:3, 2], [0, 0, 1], atol=1e-12)  # about the pipe axis z0
+    # the URDF cylinder's surface is the surface of the solid the clearance check measures
+    t = np.linspace(0.0, 2 * np.pi, 37)
+    r, h = cyl.radius, cyl.length / 2
+
+    def on(pose, radius, z):
+        local = np.stack([radius * np.cos(t), radius * np.sin(t), np.full_like(t, z),
+                          np.ones_like(t)], axis=-1)  # fmt: skip
+        return (local @ pose.T)[:, :3]
+
+    for d in (0.0, 1e-3, -1e-3):  # on the surface, 1 mm outside, 1 mm inside
+        side = on(pose, r + d, 0.3 * h)
+        faces = np.concatenate([on(pose, 0.5 * r, h + d), on(pose, 0.5 * r, -h - d)])
+        np.testing.assert_allclose(arm.ring.distance(side), d, atol=1e-9)
+        np.testing.assert_allclose(arm.ring.distance(faces), d, atol=1e-9)
+
+
+def _box_corners(robot, q):
+    """The 8 corners (8, 3) of the transducer link's collision box at ``q``."""
+    boxes = [(g.box, p) for g, p in _shapes(robot, q, "transducer") if g.box is not None]
+    assert len(boxes) == 1
+    box, pose = boxes[0]
+    half = np.asarray(box.size) / 2
+    signs = np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1])).reshape(3, -1).T
+    return pose[:3, 3] + (signs * half) @ pose[:3, :3].T
+
+
+def _write_config(tmp_path, extra=""):
+    path = tmp_path / "girth.toml"
+    path.write_text(small_config_text() + extra, encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(("option", "side", "mount"), [
+    ([], "above", 0.0),  # the config's first side
+    (["--side", "above"], "above", 0.0),
+    (["--side", "below"], "below", 180.0),
+])  # fmt: skip
+def test_the_cli_writes_the_bodies_of_the_side_asked_for(tmp_path, capsys, option, side, mount):
+    # skew_deg = "auto": on a girth weld the probe looks down on the side above the weld (mount
+    # 0) and up on the side below it (mount 180), docs/coverage.md
+    path = _write_config(tmp_path)
+    config = config_from_text(path.read_text(encoding="utf-8"))
+    assert config.probe.skew_deg == "auto"
+    out = tmp_path / "robot.urdf"
+    assert main(["urdf", str(path), "-o", str(out), *option]) == 0
+    robot = yourdfpy.URDF.load(str(out), load_meshes=False)
+    design = config.manipulator.design
+    size = config.bodies.holder_size(config.probe)
+    for q in Q:
+        want = holder_corners_from_chain(design, q, size, config.probe.index_to_front, mount)
+        assert same_points(_box_corners(robot, q), want)
+        other = holder_corners_from_chain(design, q, size, config.probe.index_to_front,
+                                          180.0 - mount)  # fmt: skip
+        assert not same_points(_box_corners(robot, q), other)  # the side matters
+    # the ring and the capsules come with it
+    ring = [c for c in robot.link_map["base_link"].collisions if c.geometry.cylinder is not None]
+    assert len(ring) == 1
+    for link in ("link1", "link3", "link4"):
+        assert len(robot.link_map[link].collisions) == 3
+
+
+def test_the_cli_mount_is_the_plans(tmp_path):
+    path = _write_config(tmp_path)
+    config = config_from_text(path.read_text(encoding="utf-8"))
+    plan = stream_plan(config)
+    planned = {s.side: s.mount_deg for s in plan.coverage.sides}
+    assert plan.arm is not None
+    for word in ("above", "below"):
+        code = SIDE_CODES.index(Side(word))
+        assert plan.arm.mounts_deg[code] == planned[word]
+        out = tmp_path / f"{word}.urdf"
+        assert main(["urdf", str(path), "-o", str(out), "--side", word]) == 0
+        robot = yourdfpy.URDF.load(str(out), load_meshes=False)
+        for q in Q:
+            centre, axes, half = plan.arm.holder_box(q[None, :], code)
+            signs = np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1])).reshape(3, -1).T
+            corners = centre[0] + (signs * half) @ axes[0]
+            assert same_points(_box_corners(robot, q), corners)
+
+
+@pytest.mark.parametrize(("extra", "value", "rule"), [
+    ("", "cw", "must be a side the config scans (above, below)"),
+    ("", "", "must be a side the config scans (above, below)"),
+    ("SIDES", "below", "must be a side the config scans (above)"),
+])  # fmt: skip
+def test_a_bad_side_is_bad_input(tmp_path, capsys, extra, value, rule):
+    path = _write_config(tmp_path)
+    if extra == "SIDES":  # a side of the weld that the config does not scan
+        text = re.sub(r"(?m)^sides = .*$", 'sides = ["above"]', path.read_text(encoding="utf-8"))
+        path.write_text(text, encoding="utf-8")
+    out = tmp_path / "robot.urdf"
+    assert main(["urdf", str(path), "-o", str(out), "--side", value]) == 2
+    err = capsys.readouterr().err
+    assert err == f"pipescan: error: --side {value!r}: {rule}\n"
+    assert not out.exists()
+
+
+def test_a_fixed_mount_is_the_configs_on_every_side(tmp_path):
+    path = _write_config(tmp_path)
+    text = re.sub(r"(?m)^skew_deg = .*$", "skew_deg = 90", path.read_text(encoding="utf-8"))
+    path.write_text(text, encoding="utf-8")
+    config = config_from_text(text)
+    size = config.bodies.holder_size(config.probe)
+    for word in ("above", "below"):
+        out = tmp_path / f"{word}.urdf"
+        assert main(["urdf", str(path), "-o", str(out), "--side", word]) == 0
+        robot = yourdfpy.URDF.load(str(out), load_meshes=False)
+        for q in Q:
+            want = holder_corners_from_chain(config.manipulator.design, q, size,
+                                             config.probe.index_to_front, 90.0)  # fmt: skip
+            assert same_points(_box_corners(robot, q), want)

@@ -17,10 +17,19 @@ geometry (boxes and cylinders) so the model shows in RViz; there are no inertial
 arm's bodies (:class:`~pipescan.planning.arm_clearance.ArmClearance`), each link carries the
 clearance check's collision geometry: link 1's and link 3's capsules as a cylinder with a sphere
 at each end (in URDF ``link1`` and ``link4``), the probe holder's box (in ``transducer``, at the
-first side's mount, the whole box: the wedge is exempt only on the surface), and the slide's
-capsule on the ram (``link3``) over the whole stroke: a URDF shape cannot change length with
-``d3``, so it covers the slide at every ``d3`` and reaches past the joint-2 axis when ``d3`` is
-short of the stroke's end.
+mount of the side asked for, the whole box: the wedge is exempt only on the surface), the
+slide's capsule on the ram (``link3``) over the whole stroke: a URDF shape cannot change length
+with ``d3``, so it covers the slide at every ``d3`` and reaches past the joint-2 axis when
+``d3`` is short of the stroke's end; and the clamp ring on ``base_link``.
+
+The clamp ring is a band around the clamped pipe, a cylinder shell, which URDF has no primitive
+for. It is written as a solid ``cylinder`` of the ring's outer radius and width about ``z0``,
+centred on ``Z = 0``: the shell and the pipe inside it, which no body of the arm can enter
+anyway. That is the solid the clearance check measures against (``ArmClearance.ring``, the disc
+of the outer radius over the width), so the URDF and the check agree, and a primitive keeps the
+file self-contained (a mesh would need a second file beside it) and cheap for collision
+checkers. ``link1`` starts where it leaves the ring, touching it: the two are adjacent links,
+whose pair a collision checker skips (MoveIt's SRDF disables adjacent pairs).
 
 The joint chain itself (:func:`~pipescan.kinematics.chain.chain_transforms`, the frames, and
 :func:`~pipescan.kinematics.chain.link_points`) is the kinematics layer's.
@@ -243,6 +252,7 @@ def _add_bodies(robot: ET.Element, v: _Values, arm: ArmClearance, side: int) -> 
     along = arm.index_to_front - 0.5 * length  # the box's centre ahead of the index point
     centre = (-0.5 * height, along * math.sin(m), along * math.cos(m))
     _add_collision(links[TRANSDUCER_FRAME], "box", (height, width, length), centre, (-m, 0, 0))
+    _add_collision(links["base_link"], "cylinder", (arm.ring_radii[1], arm.ring_width), (0, 0, 0))
 
 
 def _add_joints(robot: ET.Element, v: _Values) -> None:
@@ -302,9 +312,11 @@ def urdf_from_design(
         The URDF ``effort`` limit per joint [N m or N]; pipescan does not model forces, and the
         default 0 means "not modelled".
     bodies : ArmClearance, optional
-        The arm's bodies: each link gets their collision geometry (none without).
+        The arm's bodies: each link gets their collision geometry, ``base_link`` the clamp
+        ring's (none without).
     side : int, optional
-        The side code whose probe mount places the holder box (default 0, the first side).
+        The side code (:data:`~pipescan.planning.samples.SIDE_CODES`) whose probe mount in
+        ``bodies.mounts_deg`` places the holder box (default 0).
 
     Returns
     -------
@@ -343,6 +355,8 @@ def write_urdf(
     path: str | os.PathLike[str],
     *,
     name: str = "pipescan_rrpr",
+    bodies: ArmClearance | None = None,
+    side: int = 0,
 ) -> None:
     """Write the URDF of ``manipulator`` (its design and limits) to ``path``, atomically.
 
@@ -354,5 +368,10 @@ def write_urdf(
         Output file; its directory must exist.
     name : str, optional
         The robot's name.
+    bodies : ArmClearance, optional
+    side : int, optional
+        The collision geometry, as :func:`urdf_from_design`.
     """
-    atomic_write_text(path, urdf_from_design(manipulator.design, manipulator.limits, name=name))
+    text = urdf_from_design(manipulator.design, manipulator.limits, name=name, bodies=bodies,
+                            side=side)  # fmt: skip
+    atomic_write_text(path, text)

@@ -49,12 +49,17 @@ class ArmClearance:
     """The arm's bodies and the part's solids; :meth:`distances` measures one from the other.
 
     Build it with :meth:`build`. Attributes as the module describes; ``mounts_deg[c]`` is the
-    probe's mount on the side of code ``c`` (:data:`~pipescan.planning.samples.SIDE_CODES`).
+    probe's mount on the side of code ``c`` (:data:`~pipescan.planning.samples.SIDE_CODES`);
+    ``ring_radii`` the clamp ring's inner radius (the clamped pipe's) and outer radius [m] and
+    ``ring_width`` its width along ``z0`` [m], centred on ``Z = 0``; the solid ``ring`` is the
+    disc of the outer radius over that width (the pipe inside it is a solid anyway).
     """
 
     design: Design
     solids: tuple[Solid, ...]
     ring: Solid
+    ring_radii: tuple[float, float]
+    ring_width: float
     link_radius: tuple[float, float, float]
     link1_start: float
     holder: tuple[float, float, float]
@@ -93,6 +98,8 @@ class ArmClearance:
             design=design,
             solids=weld.solids(part.cap_width, part.cap_height),
             ring=ring,
+            ring_radii=(float(radius), float(radius + thickness)),
+            ring_width=float(width),
             link_radius=bodies.link_radius,
             link1_start=radius + thickness + bodies.link_radius[0],
             holder=bodies.holder_size(probe),
@@ -102,6 +109,33 @@ class ArmClearance:
             far=min_clearance + NEAR_BAND,
             standoff=float(standoff),
         )
+
+    def holder_box(
+        self, q: ArrayLike, side: ArrayLike = 0, *, lift: float = 0.0
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The probe holder's box at configurations ``q``.
+
+        Parameters
+        ----------
+        q : array_like, shape (n, 4)
+            Joint configurations [rad, rad, m, rad].
+        side : int or array_like of int, shape (n,)
+            Side code of each configuration (its probe mount); code 0 by default.
+        lift : float [m]
+            How much of the box above the contact face is left out (0: the whole box).
+
+        Returns
+        -------
+        centre : ndarray, shape (n, 3) [m]
+        axes : ndarray, shape (n, 3, 3)
+            Rows: the box's unit axes ``x_e`` (along the transducer axis), the beam direction
+            and the direction across it.
+        half : ndarray, shape (3,) [m]
+            Half sizes along those axes.
+        """
+        qa = np.asarray(q, dtype=float).reshape(-1, 4)
+        codes = np.broadcast_to(np.asarray(side, dtype=np.int64), qa.shape[:1])
+        return self._box(qa, float(lift), codes)
 
     def _box(
         self, q: FloatArray, lift: float, side: NDArray[np.int64]

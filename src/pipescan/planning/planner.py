@@ -65,6 +65,9 @@ class Plan:
         What the scan examines, per side and combined (``docs/coverage.md``).
     scan : ScanSpec or None
         The scan as planned: the config's, with every ``"auto"`` value resolved.
+    arm : ArmClearance or None
+        The arm's bodies the clearance check measured, with the probe's mount on each side
+        (what the pictures draw).
     """
 
     config: PlanConfig
@@ -75,6 +78,7 @@ class Plan:
     report: Report
     coverage: Coverage | None = None
     scan: ScanSpec | None = None
+    arm: ArmClearance | None = None
 
     @property
     def path(self) -> ScanPath:
@@ -101,6 +105,7 @@ class StreamedPlan:
     report : Report
     coverage : Coverage or None
     scan : ScanSpec or None
+    arm : ArmClearance or None
         As in :class:`Plan`.
     """
 
@@ -110,6 +115,7 @@ class StreamedPlan:
     report: Report
     coverage: Coverage | None = None
     scan: ScanSpec | None = None
+    arm: ArmClearance | None = None
 
     @property
     def path(self) -> ScanPath:
@@ -125,7 +131,7 @@ class StreamedPlan:
         """The :class:`Plan` with ``trajectory`` (the samples kept by a sink)."""
         cfg = self.config
         return Plan(cfg, cfg.manipulator, cfg.weld, self.paths, trajectory, self.report,
-                    self.coverage, self.scan)  # fmt: skip
+                    self.coverage, self.scan, self.arm)  # fmt: skip
 
 
 def spacing_summary(path: ScanPath, method: str) -> SpacingSummary:
@@ -247,7 +253,7 @@ def _run(
         coverage=coverage,
     )
     report = dataclasses.replace(report, slowdowns=slowdowns)
-    return StreamedPlan(config, paths, tuple(stream.timings), report, coverage, scan)
+    return StreamedPlan(config, paths, tuple(stream.timings), report, coverage, scan, arm)
 
 
 def stream_plan(
