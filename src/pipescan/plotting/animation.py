@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 from pipescan.errors import InputError
 from pipescan.io.export import atomic_writer
 from pipescan.kinematics.chain import link_points
+from pipescan.plotting.bodies3d import draw_bodies, draw_clamp_ring, light_from_view, update_bodies
 from pipescan.plotting.canvas import new_figure
 from pipescan.plotting.kinds import KIND_COLOURS
 from pipescan.plotting.scene3d import (
@@ -38,6 +39,7 @@ from pipescan.plotting.scene3d import (
 )
 
 if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.artist import Artist
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from mpl_toolkits.mplot3d.axes3d import Axes3D
@@ -51,6 +53,8 @@ _MAX_FRAMES = 1200
 #: The path and the trail are drawn through points this fraction of the view's size apart.
 _PATH_STEP = 1.0 / 2000
 _SWATCHES = (*KIND_COLOURS.values(), "#303030", "#ff9f1c", "#e41a1c", "#d62728", "#000000")
+#: Camera elevation [deg].
+_ELEV = 18.0
 
 
 def _check_positive(name: str, value: float) -> float:
@@ -167,11 +171,18 @@ def _still_scene(
     draw_path(ax, traj, lw=0.8, alpha=0.4, clip=True, samples=samples)
     ax.plot(*clamp_ring(plan.manipulator.design).T, color="#303030", lw=0.8, ls="--",
             axlim_clip=True)  # fmt: skip
+    if plan.arm is not None:
+        draw_clamp_ring(ax, plan.arm, _light(plan), clip=True)
     mid = 0.5 * (lo + hi)
     set_equal_3d(ax, np.stack([mid - half, mid + half]), pad=0.05, zoom=0.88)
-    ax.view_init(elev=18, azim=view_azimuth(*scan_region(traj)))
+    ax.view_init(elev=_ELEV, azim=view_azimuth(*scan_region(traj)))
     label_3d(ax, ticks=4, labelpad=4, pad=3)
     return ax, samples
+
+
+def _light(plan: Plan) -> NDArray[np.float64]:
+    """The bodies' light, from the animation's camera."""
+    return light_from_view(_ELEV, view_azimuth(*scan_region(plan.trajectory)))
 
 
 def _blit_frames(
@@ -184,18 +195,28 @@ def _blit_frames(
     speed_note: str,
 ) -> _PaletteFrames:
     """Render the frames: the still scene drawn once, then per frame restored and only the
-    moving artists (trail, arm, joints, tip, title) drawn on top of it (blitting)."""
+    moving artists (trail, bodies, arm, joints, tip, title) drawn on top of it (blitting)."""
     traj = plan.trajectory
     t = np.asarray(traj.t)
     x = np.asarray(traj.x)[:, :3]
+    q = np.asarray(traj.q)
+    side = np.asarray(traj.side)
     segment = np.asarray(traj.segment)
     duration = float(t[-1] - t[0])
     (trail,) = ax.plot([], [], [], color="k", lw=1.2)
-    (arm,) = ax.plot([], [], [], color="#303030", lw=4.0, solid_capstyle="round")
-    (joints,) = ax.plot([], [], [], "o", color="#ff9f1c", mec="k", mew=0.6, ms=6)
+    body = plan.arm
+    light = _light(plan)
+    bodies = None if body is None else draw_bodies(ax, body, q[frames[0]], int(side[frames[0]]),
+                                                   light)  # fmt: skip
+    (arm,) = ax.plot([], [], [], color="#303030", lw=4.0 if body is None else 1.2,
+                     solid_capstyle="round")  # fmt: skip
+    (joints,) = ax.plot([], [], [], "o", color="#ff9f1c", mec="k", mew=0.6,
+                        ms=6 if body is None else 4.5)  # fmt: skip
     (tip,) = ax.plot([], [], [], "v", color="#e41a1c", mec="k", mew=0.6, ms=7)
     title = ax.set_title("", fontsize=11)
-    moving = (trail, arm, joints, tip, title)
+    moving: tuple[Artist, ...] = (trail, arm, joints, tip, title)
+    if bodies is not None:  # drawn after the trail, under the arm's axis
+        moving = (trail, bodies, arm, joints, tip, title)
     for artist in moving:
         artist.set_animated(True)
     canvas = cast("FigureCanvasAgg", fig.canvas)  # new_figure attaches an Agg canvas
@@ -209,6 +230,9 @@ def _blit_frames(
         arm.set_data_3d(pts[:, 0], pts[:, 1], pts[:, 2])
         joints.set_data_3d(pts[:2, 0], pts[:2, 1], pts[:2, 2])
         tip.set_data_3d(pts[-1:, 0], pts[-1:, 1], pts[-1:, 2])
+        if bodies is not None and body is not None:
+            update_bodies(bodies, body, q[i], int(side[i]), light)
+            bodies.do_3d_projection()  # draw_artist draws the last projection's facets
         kind = traj.kinds[int(segment[i])]
         title.set_text(
             f"t = {t[i] - t[0]:5.1f} s of {duration:.1f} s   ({kind.value}, {speed_note})"

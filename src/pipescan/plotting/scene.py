@@ -1,4 +1,5 @@
-"""The 3D scene picture: pipes, weld, path by segment kind, singular varieties, arm poses."""
+"""The 3D scene picture: pipes, weld, path by segment kind, singular varieties, the arm's
+bodies at a few poses."""
 
 from __future__ import annotations
 
@@ -9,7 +10,17 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from pipescan.kinematics.bodies import link_segments
 from pipescan.kinematics.chain import link_points
+from pipescan.plotting.bodies3d import (
+    HOLDER_ALPHA,
+    HOLDER_RGB,
+    LINK_RGB,
+    box_faces,
+    draw_bodies,
+    draw_clamp_ring,
+    light_from_view,
+)
 from pipescan.plotting.canvas import new_figure
 from pipescan.plotting.kinds import SCAN_KINDS, scan_mask
 from pipescan.plotting.scene3d import (
@@ -33,12 +44,17 @@ if TYPE_CHECKING:  # pragma: no cover
     from mpl_toolkits.mplot3d.axes3d import Axes3D
 
     from pipescan.geometry.welds import Mesh
+    from pipescan.planning.arm_clearance import ArmClearance
     from pipescan.planning.planner import Plan
 
-__all__ = ["SCENE_POSES", "pose_indices", "scene_figure"]
+__all__ = ["SCENE_POSES", "front_pose", "pose_indices", "scene_figure"]
 
 #: How many poses of the manipulator the 3D scene draws.
 SCENE_POSES = 4
+#: Camera elevations of the overview and the close-up [deg].
+_ELEV, _CLOSE_ELEV = 18.0, 20.0
+#: Rings of facets along a capsule's cylinder in the close-up (whose box cuts the capsules).
+_CLOSE_ALONG = 8
 #: The path is drawn through points about this fraction of the scan's size apart (well under
 #: a pixel: the close-up is about 700 pixels wide).
 _PATH_STEP = 1.0 / 4000
@@ -79,6 +95,31 @@ def pose_indices(
             idx = front
     picks = np.linspace(0, idx.size - 1, n).round().astype(int)
     return idx[picks]
+
+
+def front_pose(plan: Plan, facing: float, *, aside: float = 25.0) -> int:
+    """The scan sample the close-up draws the bodies at, on the side of the pipe facing the
+    camera at azimuth ``facing`` [deg].
+
+    Of the scan samples within 75 deg of ``facing`` (all of them if none), the one whose
+    transducer point's azimuth about the pipe axis is nearest ``facing + aside`` (a little to
+    one side, so that the arm does not hide the middle of a full turn), that target kept
+    between the quartiles of the samples' azimuths (so that on a short arc the arm stands on
+    the scan, not at its end).
+    """
+    traj = plan.trajectory
+    idx = np.flatnonzero(scan_mask(traj))
+    if idx.size == 0:
+        idx = np.arange(len(traj.t))
+    x = np.asarray(traj.x)
+    off = np.arctan2(x[idx, 1], x[idx, 0]) - math.radians(facing)
+    off = (off + math.pi) % (2 * math.pi) - math.pi  # wrapped to [-pi, pi)
+    front = np.abs(off) <= math.radians(75.0)
+    if front.any():
+        idx, off = idx[front], off[front]
+    lo, hi = np.quantile(off, [0.25, 0.75])
+    target = min(max(math.radians(aside), float(lo)), float(hi))
+    return int(idx[int(np.argmin(np.abs(off - target)))])
 
 
 def draw_singular_varieties(
@@ -125,7 +166,16 @@ def _frame_scene(
     corners = np.stack([extent.lo, extent.hi])
     ring = clamp_ring(plan.manipulator.design)
     set_equal_3d(ax, np.concatenate([mesh_pts, corners, ring, np.asarray(extra).reshape(-1, 3)]))
-    ax.view_init(elev=18, azim=view_azimuth(extent.scan_lo, extent.scan_hi))
+    ax.view_init(elev=_ELEV, azim=view_azimuth(extent.scan_lo, extent.scan_hi))
+
+
+def _body_legend(ax: Axes3D, arm: ArmClearance, poses: int) -> None:
+    """Legend entries of the arm's bodies."""
+    radii = ", ".join(f"{r * 1e3:.0f}" for r in arm.link_radius)
+    ax.plot([], [], [], color=LINK_RGB, lw=6, solid_capstyle="butt",
+            label=f"arm at {poses} poses: links (r = {radii} mm)")  # fmt: skip
+    ax.plot([], [], [], "s", color=(*HOLDER_RGB, HOLDER_ALPHA), mec="#731408", ms=8,
+            label="probe holder box")  # fmt: skip
 
 
 def _refine(grid: NDArray[np.float64], factor: int) -> NDArray[np.float64]:
@@ -186,18 +236,39 @@ def _overview(
     draw_centreline(ax, plan.weld)
     draw_path(ax, traj, lw=1.0, samples=samples)
     ring = clamp_ring(design)
-    label = f"joint-2 ring (a1 = {design.a1:.2f} m)"
+    label = f"joint-2 circle (a1 = {design.a1:.2f} m)"
     ax.plot(*ring.T, color="#303030", lw=1.0, ls="--", label=label)
-    idx = pose_indices(plan, poses, facing=view_azimuth(extent.scan_lo, extent.scan_hi))
-    for i in idx:
-        draw_manipulator(ax, design, q[i], gid=f"manipulator-pose-{int(i)}")
-    ax.plot([], [], [], color="#303030", lw=3.2, label=f"manipulator at {len(idx)} poses")
+    azim = view_azimuth(extent.scan_lo, extent.scan_hi)
+    idx = pose_indices(plan, poses, facing=azim)
+    arm = plan.arm
+    if arm is None:  # no bodies: the arm as thick lines
+        for i in idx:
+            draw_manipulator(ax, design, q[i], gid=f"manipulator-pose-{int(i)}")
+        ax.plot([], [], [], color="#303030", lw=3.2, label=f"manipulator at {len(idx)} poses")
+    else:
+        light = light_from_view(_ELEV, azim)
+        draw_clamp_ring(ax, arm, light)
+        side = np.asarray(traj.side)
+        for i in idx:
+            draw_bodies(ax, arm, q[i], int(side[i]), light, gid=f"bodies-pose-{int(i)}")
+            draw_manipulator(ax, design, q[i], gid=f"manipulator-pose-{int(i)}", lw=1.0, ms=4.0)
+        _body_legend(ax, arm, len(idx))
     near = (float(extent.lo[2]) - 0.1, float(extent.hi[2]) + 0.1)
     draw_singular_varieties(ax, plan, near, extent.phi_range)
     _frame_scene(ax, plan, meshes, extent, link_points(design, q[idx]).reshape(-1, 3))
     label_3d(ax)
     ax.set_title("Pipes, weld, path and manipulator poses", fontsize=11)
     ax.legend(loc="upper center", fontsize=8, framealpha=0.9, ncol=3, bbox_to_anchor=(0.5, -0.02))
+
+
+def _near_probe(arm: ArmClearance, q: NDArray[np.float64], side: int) -> NDArray[np.float64]:
+    """Points (k, 3) [m] the close-up keeps in view: the holder box's corners and link 3's
+    capsule's ends, widened by its radius, at ``q`` (4,) on side code ``side``."""
+    centre, axes, half = arm.holder_box(q[None, :], side)
+    corners = box_faces(centre[0], axes[0], half).reshape(-1, 3)
+    link3 = link_segments(arm.design, q)[2]
+    r = arm.link_radius[2]
+    return np.concatenate([corners, link3 - r, link3 + r])
 
 
 def _closeup(
@@ -207,10 +278,16 @@ def _closeup(
     extent: PathExtent,
     samples: NDArray[np.intp],
 ) -> None:
-    """The right panel: the scan path on the weld, pipes clipped to a box around the scan."""
+    """The right panel: the scan path on the weld, pipes clipped to a box around the scan (and
+    around the probe holder and link 3 at the pose whose bodies it draws)."""
     traj = plan.trajectory
     lo, hi = extent.scan_lo, extent.scan_hi
-    # a box around the scan, no axis squashed to less than 0.55 of the longest
+    azim = view_azimuth(lo, hi) - 10
+    pose = None if plan.arm is None else front_pose(plan, azim)
+    if plan.arm is not None and pose is not None:
+        near = _near_probe(plan.arm, traj.q[pose], int(traj.side[pose]))
+        lo, hi = np.minimum(lo, near.min(axis=0)), np.maximum(hi, near.max(axis=0))
+    # a box around them, no axis squashed to less than 0.55 of the longest
     half = 0.5 * (hi - lo)
     half = np.maximum(half, 0.55 * max(float(half.max()), 0.01)) * 1.15
     box_lo, box_hi = 0.5 * (lo + hi) - half, 0.5 * (lo + hi) + half
@@ -227,10 +304,19 @@ def _closeup(
     cl = np.where(inside[:, None], cl, np.nan)
     ax.plot(cl[:, 0], cl[:, 1], cl[:, 2], color="#d62728", lw=2.2, label="weld centreline")
     draw_path(ax, traj, lw=1.4, kinds=SCAN_KINDS, samples=samples)
+    title = "Scan path on the weld (close-up), by segment kind"
+    if plan.arm is not None and pose is not None:  # the bodies at one pose, cut to the box
+        i = pose
+        side = int(np.asarray(traj.side)[i])
+        light = light_from_view(_CLOSE_ELEV, azim)
+        draw_bodies(ax, plan.arm, traj.q[i], side, light, along=_CLOSE_ALONG,
+                    box=(box_lo, box_hi), gid=f"closeup-bodies-{i}")  # fmt: skip
+        title = (f"Close-up: scan path by segment kind, the arm's bodies at "
+                 f"t = {float(traj.t[i]) - float(traj.t[0]):.1f} s")  # fmt: skip
     set_equal_3d(ax, np.stack([box_lo, box_hi]), pad=0.0, zoom=0.9)
-    ax.view_init(elev=20, azim=view_azimuth(lo, hi) - 10)
+    ax.view_init(elev=_CLOSE_ELEV, azim=azim)
     label_3d(ax)
-    ax.set_title("Scan path on the weld (close-up), by segment kind", fontsize=11)
+    ax.set_title(title, fontsize=11)
     ax.legend(loc="upper center", fontsize=8, framealpha=0.9, ncol=4, bbox_to_anchor=(0.5, -0.05))
 
 

@@ -206,12 +206,15 @@ def draw_manipulator(
     *,
     gid: str | None = None,
     alpha: float = 1.0,
+    lw: float = 3.2,
+    ms: float = 5.3,
 ) -> list[Artist]:
-    """The arm at configuration ``q`` (4,) as thick lines and joint markers.
+    """The arm at configuration ``q`` (4,) as lines (``lw`` points wide) and joint markers.
 
     The points are :func:`link_points` of ``q``. The first one (the base origin on the pipe
-    axis) is not drawn: the arm starts at joint 2, on the clamp ring of radius ``a1``. The
-    line's last vertex is the transducer point; the line carries ``gid``.
+    axis) is not drawn: the arm starts at joint 2, on the circle of radius ``a1``. The
+    line's last vertex is the transducer point; the line carries ``gid``. Drawn over the
+    bodies (:mod:`pipescan.plotting.bodies3d`), a thin line is the chain's axis.
     """
     pts = link_points(design, q)[1:]
     (arm,) = ax.plot(
@@ -219,13 +222,14 @@ def draw_manipulator(
         pts[:, 1],
         pts[:, 2],
         color="#303030",
-        lw=3.2,
+        lw=lw,
         alpha=alpha,
         solid_capstyle="round",
         gid=gid,
+        zorder=3,
     )
     (joints,) = ax.plot(
-        pts[:2, 0], pts[:2, 1], pts[:2, 2], "o", color="#ff9f1c", mec="k", mew=0.6, ms=5.3,
+        pts[:2, 0], pts[:2, 1], pts[:2, 2], "o", color="#ff9f1c", mec="k", mew=0.6, ms=ms,
         alpha=alpha, zorder=5,
     )  # fmt: skip
     (tip,) = ax.plot(
