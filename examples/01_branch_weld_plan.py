@@ -1,9 +1,9 @@
 """Example 1: plan a meandering scan of the paper's branch weld, with its files and pictures.
 
 Builds a plan configuration in Python (the same keys as a TOML config), plans the scan, writes
-``trajectory.csv``, ``report.json``, the pictures and the URDF of the manipulator, and prints a
-summary. A quarter of the weld is scanned so that the example runs in a few seconds; pass
-``--full`` for the whole weld.
+``trajectory.csv``, ``report.json``, the pictures and the URDF of the manipulator (with the
+collision geometry of its bodies), and prints a summary. A quarter of the weld is scanned so
+that the example runs in a few seconds; pass ``--full`` for the whole weld.
 
 Run::
 
@@ -23,6 +23,7 @@ from pipescan.io.config import config_from_dict
 from pipescan.io.export import write_report_json, write_trajectory_csv
 from pipescan.io.urdf import write_urdf
 from pipescan.planning.planner import plan_scan
+from pipescan.planning.samples import SIDE_CODES
 from pipescan.plotting.plan import write_plan_figures
 
 
@@ -60,7 +61,9 @@ def main(argv: list[str]) -> int:
         write_report_json(report, out / "report.json"),
         *write_plan_figures(plan, out),
     ]
-    write_urdf(plan.manipulator, out / "robot.urdf")
+    # the URDF with the arm's bodies as collision geometry, the holder at the first side's mount
+    write_urdf(plan.manipulator, out / "robot.urdf", bodies=plan.arm,
+               side=SIDE_CODES.index(plan.path.side))  # fmt: skip
     written.append(out / "robot.urdf")
 
     spacing = plan.path.spacing

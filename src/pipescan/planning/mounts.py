@@ -7,8 +7,8 @@ mount whose largest skew error over the side's sweeps is least): the scan is res
 feet are placed (:func:`~pipescan.planning.scan.build_scan`, without the segments of a
 meander) and the side's coverage (:func:`~pipescan.planning.coverage.evaluate.side_coverage`)
 gives the mount, the same function and inputs as the plan's ``Coverage.sides[i].mount_deg``.
-Nothing is timed, so this takes a fraction of a plan's time (about 0.7 s on the built-in
-default config, against about 15 s for its plan).
+Nothing is timed, so this takes a fraction of a plan's time (about 0.5 s for both sides of the
+built-in default config, against about 15 s for its plan).
 """
 
 from __future__ import annotations
