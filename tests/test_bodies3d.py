@@ -50,12 +50,12 @@ def _arm(config, mounts):
                               config.bodies, mounts_deg=mounts)  # fmt: skip
 
 
-def _check_capsules(quads, config, q, along=1):
+def _check_capsules(quads, config, q, along=1, around=AROUND, cap=CAP):
     """The first three capsules of ``quads`` lie on the capsules of the chain's links."""
     design, bodies = config.manipulator.design, config.bodies
     r0 = config.weld.clamped_radius + bodies.clamp_ring[0] + bodies.link_radius[0]
     seg = segments_from_chain(design, q, r0)
-    per = (2 * CAP + along) * AROUND
+    per = (2 * cap + along) * around
     for i, r in enumerate(bodies.link_radius):
         pts = quads[i * per : (i + 1) * per].reshape(-1, 3)
         np.testing.assert_allclose(distance_to_segment(pts, *seg[i]), r, rtol=0, atol=1e-12)
@@ -66,15 +66,16 @@ def _check_capsules(quads, config, q, along=1):
     return 3 * per
 
 
-@pytest.mark.parametrize("along", [1, 5])
+@pytest.mark.parametrize(("around", "cap", "along"), [(AROUND, CAP, 1), (AROUND, CAP, 5),
+                                                    (8, 2, 1)])  # fmt: skip
 @pytest.mark.parametrize("mount", [0.0, 90.0, 180.0, 270.0])
 @pytest.mark.parametrize("q", Q)
-def test_the_mesh_is_the_bodies(config, q, mount, along):
+def test_the_mesh_is_the_bodies(config, q, mount, around, cap, along):
     arm = _arm(config, {"below": mount})
     code = 1  # "below" in SIDE_CODES
     assert arm.mounts_deg[code] == mount
-    mesh = body_mesh(arm, q, code, LIGHT, along=along)
-    n = _check_capsules(mesh.quads, config, q, along)
+    mesh = body_mesh(arm, q, code, LIGHT, around=around, cap=cap, along=along)
+    n = _check_capsules(mesh.quads, config, q, along, around, cap)
     assert mesh.quads.shape == (n + 6, 4, 3)
     size = config.bodies.holder_size(config.probe)
     want = holder_corners_from_chain(config.manipulator.design, q, size,

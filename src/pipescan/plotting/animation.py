@@ -55,6 +55,9 @@ _PATH_STEP = 1.0 / 2000
 _SWATCHES = (*KIND_COLOURS.values(), "#303030", "#ff9f1c", "#e41a1c", "#d62728", "#000000")
 #: Camera elevation [deg].
 _ELEV = 18.0
+#: The capsules' facets round and rings over each end (coarser than the scene's: the frames
+#: are small, and each frame moves and draws them again).
+_AROUND, _CAP = 8, 2
 
 
 def _check_positive(name: str, value: float) -> float:
@@ -207,12 +210,13 @@ def _blit_frames(
     body = plan.arm
     light = _light(plan)
     bodies = None if body is None else draw_bodies(ax, body, q[frames[0]], int(side[frames[0]]),
-                                                   light)  # fmt: skip
+                                                   light, around=_AROUND, cap=_CAP)  # fmt: skip
     (arm,) = ax.plot([], [], [], color="#303030", lw=4.0 if body is None else 1.2,
                      solid_capstyle="round")  # fmt: skip
     (joints,) = ax.plot([], [], [], "o", color="#ff9f1c", mec="k", mew=0.6,
                         ms=6 if body is None else 4.5)  # fmt: skip
-    (tip,) = ax.plot([], [], [], "v", color="#e41a1c", mec="k", mew=0.6, ms=7)
+    (tip,) = ax.plot([], [], [], "v", color="#e41a1c", mec="k", mew=0.6,
+                     ms=7 if body is None else 5)  # fmt: skip
     title = ax.set_title("", fontsize=11)
     moving: tuple[Artist, ...] = (trail, arm, joints, tip, title)
     if bodies is not None:  # drawn after the trail, under the arm's axis
@@ -231,7 +235,7 @@ def _blit_frames(
         joints.set_data_3d(pts[:2, 0], pts[:2, 1], pts[:2, 2])
         tip.set_data_3d(pts[-1:, 0], pts[-1:, 1], pts[-1:, 2])
         if bodies is not None and body is not None:
-            update_bodies(bodies, body, q[i], int(side[i]), light)
+            update_bodies(bodies, body, q[i], int(side[i]), light, around=_AROUND, cap=_CAP)
             bodies.do_3d_projection()  # draw_artist draws the last projection's facets
         kind = traj.kinds[int(segment[i])]
         title.set_text(

@@ -84,7 +84,7 @@ def _frame(axis: FloatArray) -> tuple[FloatArray, FloatArray]:
 
 
 def capsule_quads(
-    a: ArrayLike, b: ArrayLike, radius: float, *, around: int = AROUND, cap: int = CAP,
+    a: ArrayLike, b: ArrayLike, radius: ArrayLike, *, around: int = AROUND, cap: int = CAP,
     along: int = 1,
 ) -> FloatArray:  # fmt: skip
     """The facets of the capsules of radius ``radius`` round the segments ``a``-``b``.
@@ -93,7 +93,7 @@ def capsule_quads(
     ----------
     a, b : array_like, shape (..., 3) [m]
         The segments' ends.
-    radius : float [m]
+    radius : float or array_like, shape (...) [m]
     around : int
         Facets round the axis.
     cap : int
@@ -109,24 +109,22 @@ def capsule_quads(
         ``radius`` from the segment. A segment of zero length gives a sphere.
     """
     pa, pb = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    r = np.asarray(radius, dtype=float)[..., None, None, None]
     axis = _unit(pb - pa)
     axis = np.where(np.linalg.norm(pb - pa, axis=-1, keepdims=True) > 0, axis, [0.0, 0.0, 1.0])
     u, v = _frame(axis)
     t = np.linspace(0.0, 2 * math.pi, around, endpoint=False)
     spoke = np.cos(t)[:, None] * u[..., None, :] + np.sin(t)[:, None] * v[..., None, :]
     polar = np.linspace(0.0, 0.5 * math.pi, cap + 1)  # from the pole to the equator
-    rings = []
-    for p in polar:  # end a's half sphere, the pole first
-        rings.append(pa[..., None, :] + radius * (-math.cos(p) * axis[..., None, :]
-                                                  + math.sin(p) * spoke))  # fmt: skip
-    for k in range(1, along):  # the cylinder between the ends
-        s = k / along
-        rings.append((1 - s) * pa[..., None, :] + s * pb[..., None, :] + radius * spoke)
-    for p in polar[::-1]:  # end b's half sphere, the equator first
-        rings.append(pb[..., None, :] + radius * (math.cos(p) * axis[..., None, :]
-                                                  + math.sin(p) * spoke))  # fmt: skip
-    grid = np.stack(rings, axis=-3)  # (..., rings, around, 3)
-    return _grid_quads(grid)
+    # per ring: where between a and b, and the radius's parts along the axis and along a spoke
+    cyl = np.arange(1, along) / along
+    where = np.concatenate([np.zeros(cap + 1), cyl, np.ones(cap + 1)])
+    lengthwise = np.concatenate([-np.cos(polar), np.zeros(along - 1), np.cos(polar[::-1])])
+    outward = np.concatenate([np.sin(polar), np.ones(along - 1), np.sin(polar[::-1])])
+    grid = (pa[..., None, None, :] + where[:, None, None] * (pb - pa)[..., None, None, :]
+            + r * (lengthwise[:, None, None] * axis[..., None, None, :]
+                   + outward[:, None, None] * spoke[..., None, :, :]))  # fmt: skip
+    return _grid_quads(grid)  # grid: (..., rings, around, 3)
 
 
 def _grid_quads(grid: FloatArray) -> FloatArray:
@@ -279,19 +277,25 @@ class BodyMesh:
 
 
 def body_mesh(
-    arm: ArmClearance, q: ArrayLike, side: int, light: ArrayLike, *, along: int = 1
+    arm: ArmClearance,
+    q: ArrayLike,
+    side: int,
+    light: ArrayLike,
+    *,
+    around: int = AROUND,
+    cap: int = CAP,
+    along: int = 1,
 ) -> BodyMesh:
     """The facets of ``arm``'s link capsules and holder box at ``q`` (4,) on side code ``side``.
 
-    ``along`` as :func:`capsule_quads`; ``light`` (3,) as :func:`shade`.
+    ``around``, ``cap`` and ``along`` as :func:`capsule_quads`; ``light`` (3,) as :func:`shade`.
     """
     qa = np.asarray(q, dtype=float).reshape(4)
     seg = link_segments(arm.design, qa, r0=arm.link1_start)
-    caps = [capsule_quads(seg[i, 0], seg[i, 1], r, along=along)
-            for i, r in enumerate(arm.link_radius)]  # fmt: skip
+    link_quads = capsule_quads(seg[:, 0], seg[:, 1], arm.link_radius, around=around, cap=cap,
+                               along=along).reshape(-1, 4, 3)  # fmt: skip
     centre, axes, half = arm.holder_box(qa[None, :], side)
     box = box_faces(centre[0], axes[0], half)
-    link_quads = np.concatenate(caps)
     faces = np.concatenate([shade(link_quads, LINK_RGB, light),
                             shade(box, HOLDER_RGB, light, HOLDER_ALPHA)])  # fmt: skip
     edges = faces.copy()  # the facets' own colour: no seams between them
@@ -306,16 +310,18 @@ def draw_bodies(
     side: int,
     light: ArrayLike,
     *,
+    around: int = AROUND,
+    cap: int = CAP,
     along: int = 1,
     box: tuple[ArrayLike, ArrayLike] | None = None,
     gid: str | None = None,
 ) -> Poly3DCollection:
     """Draw the link capsules and the holder box at ``q`` (4,) as one collection (its facets
-    sorted by depth together); ``box`` ``(lo, hi)`` [m] cuts them to a box (a close-up's
-    limits: :func:`clip_to_box`)."""
+    sorted by depth together); ``around``, ``cap``, ``along`` as :func:`capsule_quads`; ``box``
+    ``(lo, hi)`` [m] cuts them to a box (a close-up's limits: :func:`clip_to_box`)."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    mesh = body_mesh(arm, q, side, light, along=along)
+    mesh = body_mesh(arm, q, side, light, around=around, cap=cap, along=along)
     if box is None:
         quads: FloatArray | list[FloatArray] = mesh.quads
         faces, edges = mesh.faces, mesh.edges
@@ -330,10 +336,18 @@ def draw_bodies(
 
 
 def update_bodies(
-    coll: Poly3DCollection, arm: ArmClearance, q: ArrayLike, side: int, light: ArrayLike
+    coll: Poly3DCollection,
+    arm: ArmClearance,
+    q: ArrayLike,
+    side: int,
+    light: ArrayLike,
+    *,
+    around: int = AROUND,
+    cap: int = CAP,
 ) -> None:
-    """Move the bodies drawn by :func:`draw_bodies` to ``q`` (4,) on side code ``side``."""
-    mesh = body_mesh(arm, q, side, light)
+    """Move the bodies drawn by :func:`draw_bodies` (with the same ``around`` and ``cap``) to
+    ``q`` (4,) on side code ``side``."""
+    mesh = body_mesh(arm, q, side, light, around=around, cap=cap)
     coll.set_verts(mesh.quads)
     coll.set_facecolor(mesh.faces)
     coll.set_edgecolor(mesh.edges)
