@@ -2,7 +2,9 @@
 
 Pipes, weld centreline, transducer path by segment kind, the manipulator (from
 :func:`pipescan.kinematics.chain.link_points`, the chain the URDF export uses, whose end is the
-forward model's transducer point), the clamp ring, equal-aspect limits and the camera azimuth.
+forward model's transducer point), the circle joint 2 runs on (:func:`clamp_ring`, radius
+``a1``; the clamp ring's band itself is drawn by :mod:`pipescan.plotting.bodies3d`),
+equal-aspect limits and the camera azimuth.
 """
 
 from __future__ import annotations
