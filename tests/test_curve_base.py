@@ -225,3 +225,28 @@ def test_inversion_on_short_spline_curves_converges_in_few_iterations(n_sweeps: 
         # itself is below what one ulp of u is worth at the shortest targets).
         got = np.array([ref_length(inner, w0, float(x)) for x in u])
         assert np.max(np.abs(got - s)) <= 1e-12 * total
+
+
+def test_derivatives_at_once_equal_point_d1_d2_on_every_curve_the_scans_use():
+    """``Curve.derivatives`` (one shared evaluation where a curve has one) against the three
+    methods called apart, on the sweeps and index curves of every shipped weld, both ways."""
+    import numpy as np
+
+    from pipescan.io.config import config_from_text, example_config
+    from pipescan.planning.coverage.resolve import resolve_scan
+    from pipescan.planning.scan import build_passes
+
+    seen = set()
+    for weld in ("branch", "circumferential", "longitudinal", "elbow"):
+        cfg = config_from_text(example_config(weld))
+        scan = resolve_scan(cfg.weld, cfg.scan, cfg.part, cfg.probe, cfg.checks)
+        for path in build_passes(cfg.weld, scan):
+            for seg in path.segments[:6]:
+                curve = seg.curve
+                seen.add(type(curve).__name__)
+                a, b = curve.interval
+                u = np.linspace(a, b, 7)
+                got = curve.derivatives(u)
+                for g, ref in zip(got, (curve.point(u), curve.d1(u), curve.d2(u)), strict=True):
+                    np.testing.assert_allclose(g, ref, rtol=0, atol=1e-15)
+    assert {"Reversed", "UnrolledParallelCurve"} <= seen

@@ -145,7 +145,7 @@ def sample_cartesian(
     u = parameter_at_arc_length(piece.curve, piece.curve.interval[0], s,
                                 method=ArcLengthMethod.EXACT)  # fmt: skip
     u = np.clip(u, *piece.curve.interval)
-    pos, d1, d2 = piece.curve.point(u), piece.curve.d1(u), piece.curve.d2(u)
+    pos, d1, d2 = piece.curve.derivatives(u)
     speed = np.linalg.norm(d1, axis=-1)
     udot = sdot / speed
     uddot = (sddot - np.sum(d1 * d2, axis=-1) * udot**2 / speed) / speed  # paper eq. 22

@@ -159,7 +159,7 @@ def joint_path_derivatives(
     u0, u1 = curve.interval
     n = _points(float(curve.length)) if points is None else max(5, int(points))
     u = np.linspace(u0, u1, n)
-    pos, d1, d2 = curve.point(u), curve.d1(u), curve.d2(u)
+    pos, d1, d2 = curve.derivatives(u)
     speed = np.linalg.norm(d1, axis=-1)
     # arc length as the time: udot = 1 / |d1|, uddot = -(d1 . d2) / |d1|^4
     udot = 1.0 / speed

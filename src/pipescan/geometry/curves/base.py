@@ -98,6 +98,13 @@ class Curve(abc.ABC):
     def d2(self, u: ArrayLike) -> NDArray[np.float64]:
         """Second derivative ``d2Phi/du2``, shape ``u.shape + (3,)``."""
 
+    def derivatives(
+        self, u: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """``(point, d1, d2)`` at once, each shape ``u.shape + (3,)``; a curve whose three share
+        their work computes them together."""
+        return self.point(u), self.d1(u), self.d2(u)
+
     @property
     @abc.abstractmethod
     def nominal_speed(self) -> float:
@@ -240,6 +247,12 @@ class Reversed(Curve):
 
     def d2(self, u: ArrayLike) -> NDArray[np.float64]:
         return self.curve.d2(self._flip(u))
+
+    def derivatives(
+        self, u: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        p, d1, d2 = self.curve.derivatives(self._flip(u))
+        return p, -d1, d2
 
     def remaining_length(self, u: float) -> float:
         if self.closed or self.constant_speed is not None:

@@ -101,6 +101,18 @@ class CylinderMap:
             - (dq[..., 1:2] ** 2 / self.radius) * radial
         )
 
+    def jet(
+        self, q: ArrayLike, dq: ArrayLike, ddq: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """:meth:`point`, :meth:`vector` and :meth:`second` at once (one frame), (..., 3) each."""
+        q, dq, ddq = (np.asarray(x, dtype=float) for x in (q, dq, ddq))
+        radial, circ = self._frame(q[..., 1])
+        point = self.origin + q[..., 0:1] * self.axis + self.radius * radial
+        first = dq[..., 0:1] * self.axis + dq[..., 1:2] * circ
+        second = (ddq[..., 0:1] * self.axis + ddq[..., 1:2] * circ
+                  - (dq[..., 1:2] ** 2 / self.radius) * radial)  # fmt: skip
+        return point, first, second
+
     def unroll(self, points: ArrayLike, sigma_centre: float = 0.0) -> NDArray[np.float64]:
         """Unrolled coordinates ``(t, sigma)`` of points on (or near) the cylinder, shape
         (..., 3) -> (..., 2), ``sigma`` in ``(sigma_centre - pi r, sigma_centre + pi r]``."""
@@ -246,3 +258,8 @@ class UnrolledParallelCurve(Curve):
 
     def d2(self, u: ArrayLike) -> NDArray[np.float64]:
         return self.cylinder.second(*self.unrolled(u))
+
+    def derivatives(
+        self, u: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        return self.cylinder.jet(*self.unrolled(u))

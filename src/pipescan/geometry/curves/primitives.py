@@ -229,3 +229,9 @@ class ShiftedCurve(Curve):
 
     def d2(self, u: ArrayLike) -> NDArray[np.float64]:
         return self.base.d2(u)
+
+    def derivatives(
+        self, u: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        p, d1, d2 = self.base.derivatives(u)
+        return p + self.shift, d1, d2
