@@ -91,6 +91,10 @@ def test_scan_plan_document_lists_each_pass(small_plan_page):
     assert "Approved (Level III)" in doc
     assert "&amp;" not in doc  # nothing escaped twice
     assert "auto" not in doc.split("<h3>Passes</h3>")[1].split("<h3>")[0]  # values as planned
+    limits = doc.split("<h3>Limits and margins</h3>")[1].split("<h3>")[0]
+    for body, value in plan.report.clearance_m.items():  # every body, in mm, as the report
+        assert f"min clearance of {body} off the part" in limits
+        assert f"{1e3 * value:.1f} mm" in limits
 
 
 def test_every_report_key_is_shown_even_new_ones():

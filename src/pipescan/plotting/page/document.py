@@ -121,10 +121,13 @@ def _limits(plan: Plan, report: Mapping[str, object]) -> str:
         {"quantity": "max probe tilt", "value": f"{num('max_tilt_deg'):.2f} deg",
          "limit": f"\u2264 {format_value(checks.get('tilt_limit_deg'))} deg"},
     ]  # fmt: skip
-    clearance = report.get("min_transit_clearance_m")
-    if isinstance(clearance, int | float):
-        rows.append({"quantity": "min clearance off the pipes (approach, retract)",
-                     "value": f"{clearance:.4f} m", "limit": "\u2265 0 m"})  # fmt: skip
+    clearance, least = report.get("clearance_m"), checks.get("min_clearance")
+    if isinstance(clearance, Mapping) and isinstance(least, int | float):
+        for body, value in clearance.items():  # each body of the arm, over every sample
+            if isinstance(value, int | float):
+                rows.append({"quantity": f"min clearance of {body} off the part",
+                             "value": f"{value * _MM:.1f} mm",
+                             "limit": f"\u2265 {least * _MM:.3g} mm"})  # fmt: skip
     speeds = report.get("max_abs_dq")
     if isinstance(speeds, list):
         for j, v in enumerate(speeds[:4]):
