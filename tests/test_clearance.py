@@ -274,7 +274,7 @@ def test_a1_within_the_clamp_ring_and_a_home_inside_the_run_pipe_are_bad_input()
         _tee(motion={"home": [0.0, math.pi, 0.75, 0.0]})
 
 
-def test_clearance_causes_split_by_solid_and_by_scan_or_transit():
+def test_clearance_causes_split_by_body_solid_and_scan_or_transit():
     from pipescan.planning.checks.causes import CauseContext, causes_of
     from pipescan.planning.checks.report import Violation
     from pipescan.planning.samples import MotionKind
@@ -283,14 +283,22 @@ def test_clearance_causes_split_by_solid_and_by_scan_or_transit():
         return Violation("clearance", seg, 1.0, value, 0.005, "m", body=body, solid=solid)
 
     ctx = CauseContext(Manipulator.default().limits,
-                       motions=(MotionKind.JOINT_SPACE, MotionKind.CARTESIAN))  # fmt: skip
+                       motions=(MotionKind.JOINT_SPACE, MotionKind.CARTESIAN),
+                       link_radius=(0.025, 0.015, 0.012))  # fmt: skip
     found = causes_of([v(1, 0.001, "link2", "clamp ring"), v(1, -0.002, "link3", "clamp ring"),
-                       v(0, -0.1, "holder", "run"), v(1, 0.004, "holder", "run")], ctx)
-    assert [c.count for c in found] == [1, 2, 1]  # worst first: the transit 0.1 m deep
+                       v(1, -0.003, "link3", "clamp ring"), v(0, -0.1, "holder", "run"),
+                       v(1, 0.004, "holder", "run"), v(1, -0.02, "link3", "branch")], ctx)
+    assert [c.count for c in found] == [1, 1, 2, 1, 1]  # worst first: the transit 0.1 m deep
     assert "during an approach or retract" in found[0].hint and "run pipe" in found[0].hint
-    assert "link3 comes 2.0 mm inside the clamp ring while scanning" in found[1].hint
-    assert "link_radius[2] less by at least 7.0 mm" in found[1].hint
-    assert "probe holder comes within 4.0 mm of the run pipe" in found[2].hint
+    # 25 mm short of the limit with a 12 mm link: thinning cannot clear it
+    assert "link3 comes 20.0 mm inside the branch pipe" in found[1].hint
+    assert "link_radius" not in found[1].hint and "another design" in found[1].hint
+    assert "link3 comes 3.0 mm inside the clamp ring while scanning" in found[2].hint
+    assert "link_radius[2] less by at least 8.0 mm" in found[2].hint
+    assert "BodiesSpec.clamp_ring" in found[2].hint
+    assert "link2 comes within 1.0 mm of the clamp ring" in found[3].hint
+    assert "probe holder comes within 4.0 mm of the run pipe" in found[4].hint
+    assert "holder_width" in found[4].hint
 
 
 def test_where_turning_in_the_home_posture_hits_the_run_pipe_the_turn_is_made_tucked():

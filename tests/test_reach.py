@@ -66,7 +66,7 @@ def test_seam_moves_both_ends_and_its_first_foot(tmp_path):
         assert values[1] - own[1] == pytest.approx(shift)
         tables = study.tables_at(values)
         assert tables["scan"]["start_angle"] == pytest.approx(-0.6 + shift)
-        assert tables["scan"]["span"] <= 0.1
+        assert tables["scan"]["spacing"] >= 0.03  # sparse sweeps over the whole seam
         assert tables["motion"]["sample_time"] >= 0.02
 
 
@@ -79,7 +79,7 @@ def test_tee_grid_varies_height_and_gamma_with_a_design_axis(tmp_path):
     assert gammas[0] == pytest.approx(-math.pi / 4) and gammas[-1] == pytest.approx(math.pi / 4)
     heights = sorted({p[0] for p in points})
     assert heights[0] == pytest.approx(-0.8 - 0.4) and heights[-1] == pytest.approx(-0.8 + 0.4)
-    assert study.tables_at(points[0])["scan"]["span"] <= 0.3
+    assert study.tables_at(points[0])["scan"]["spacing"] >= 0.03
 
 
 def test_the_map_marks_each_cause_and_draws_a_panel_per_design_value(tmp_path, monkeypatch):
@@ -107,3 +107,16 @@ def test_the_map_marks_each_cause_and_draws_a_panel_per_design_value(tmp_path, m
     assert len(rings) == 1  # the config's own placement, on its own panel only
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
     assert "fails: out of reach" in labels and "fails: clearance" in labels
+
+
+def test_a_slide_hitting_the_run_pipe_away_from_the_start_fails_the_study_as_the_plan(tmp_path):
+    """The study plans the whole weld (sparse sweeps), so a collision far from the scan's start
+    fails the config's own placement as ``pipescan plan`` does."""
+    cfg = tmp_path / "thick.toml"
+    cfg.write_text('[weld]\ntype = "branch"\n[scan]\nsides = ["branch"]\n'
+                   '[bodies]\nlink_radius = [0.025, 0.04, 0.012]\n')
+    code = main(["reach", str(cfg), "-o", str(tmp_path / "r"), "--range", "0", "--steps", "1",
+                 "--workers", "1"])  # fmt: skip
+    assert code == 1
+    rows = list(csv.DictReader((tmp_path / "r" / "reach.csv").open()))
+    assert {r["ok"] for r in rows} == {"false"} and {r["cause"] for r in rows} == {"clearance"}

@@ -86,11 +86,12 @@ def run_placement(job: ReachJob) -> tuple[bool, str]:
         except (ParameterError, UnreachableError, SingularityError, LimitError) as exc:
             raise as_config_error(exc) from None
         report = streamed.report
-        if report.ok:
+        # the study's sweeps are sparse: their surface overlap is not judged (module text)
+        causes = [c for c in report.causes if c.check != "overlap"]
+        broken = [v for v in report.violations if v.check != "overlap"]
+        if not broken:
             return True, ""
-        if report.causes:
-            return False, report.causes[0].kind
-        return False, report.violations[0].check if report.violations else "failed"
+        return False, causes[0].kind if causes else broken[0].check
     except PipescanError as exc:
         return False, _line(str(exc))
     except Exception as exc:  # noqa: BLE001 - one placement's failure, the others go on

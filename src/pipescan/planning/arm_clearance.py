@@ -30,7 +30,7 @@ from pipescan.planning.bodies_spec import BodiesSpec
 from pipescan.planning.coverage.part import PartSpec, ProbeSpec
 from pipescan.planning.samples import SIDE_CODES
 
-__all__ = ["BODY_NAMES", "ArmClearance"]
+__all__ = ["BODY_NAMES", "ArmClearance", "solid_phrase"]
 
 FloatArray = NDArray[np.float64]
 
@@ -42,6 +42,13 @@ CHUNK = 8192
 
 #: Distances beyond ``min_clearance`` plus this [m] need not be exact (lower bounds suffice).
 NEAR_BAND = 0.05
+
+
+def solid_phrase(name: str) -> str:
+    """A solid's name as a message says it (``"run"`` -> ``"the run pipe"``)."""
+    return {"run": "the run pipe", "branch": "the branch pipe", "cap": "the weld cap"}.get(
+        name, f"the {name}"
+    )
 
 
 @dataclass(frozen=True)

@@ -5,15 +5,18 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from pipescan.errors import ParameterError
 from pipescan.geometry.welds import Side, Weld
 from pipescan.kinematics import Manipulator
 from pipescan.planning.acquisition_spec import AcquisitionSpec
-from pipescan.planning.arm_clearance import BODY_NAMES, ArmClearance
+from pipescan.planning.arm_clearance import BODY_NAMES, ArmClearance, solid_phrase
 from pipescan.planning.bodies_spec import BodiesSpec
 from pipescan.planning.checks_spec import ChecksSpec
-from pipescan.planning.coverage.part import PartSpec, ProbeSpec
+from pipescan.planning.coverage.part import MOUNTS_DEG, PartSpec, ProbeSpec
 from pipescan.planning.motion_spec import MotionSpec
+from pipescan.planning.samples import SIDE_CODES
 from pipescan.planning.scan_spec import ScanSpec
 
 __all__ = ["PlanConfig", "TableValue"]
@@ -99,16 +102,24 @@ class PlanConfig:
                 "Design", "a1", design.a1,
                 f"must exceed the clamped pipe's radius {radius:.6g} m + the clamp ring's "
                 f"thickness {ring:.6g} m + link 1's radius {link1:.6g} m "
-                f"(= {radius + ring + link1:.6g} m): the joint-2 axis would lie inside the pipe "
-                "or its clamp ring",
+                f"(= {radius + ring + link1:.6g} m): link 1 would reach into the pipe or its "
+                "clamp ring at the joint-2 axis",
             )  # fmt: skip
-        arm = ArmClearance.build(design, self.weld, self.part, self.probe, self.bodies)
-        home = self.motion.home
-        d = arm.distances([home])[0]
-        worst = int(d.argmin())
-        if d[worst] < 0.0:
+        # the home posture by the plan's own rule (the wedge exempt within the stand-off of the
+        # part), the holder at each mount the probe may take
+        home = np.tile(self.motion.home, (len(MOUNTS_DEG), 1))
+        sides = np.arange(len(MOUNTS_DEG))
+        arm = ArmClearance.build(design, self.weld, self.part, self.probe, self.bodies,
+                                 mounts_deg={code.value: m for code, m in
+                                             zip(SIDE_CODES, MOUNTS_DEG, strict=False)},
+                                 standoff=self.motion.standoff)  # fmt: skip
+        d = arm.distances(home, side=sides)
+        row, worst = np.unravel_index(int(d.argmin()), d.shape)
+        if d[row, worst] < 0.0:
+            solid = arm.nearest_solids(home[row], side=[row])[0][worst]
             raise ParameterError(
-                "MotionSpec", "home", list(home),
-                f"puts {BODY_NAMES[worst]} {-d[worst] * 1e3:.3g} mm inside the part (the pipes, "
-                "the weld cap or the clamp ring): a home posture clear of the part",
+                "MotionSpec", "home", list(self.motion.home),
+                f"puts {BODY_NAMES[worst]} {-d[row, worst] * 1e3:.3g} mm inside "
+                f"{solid_phrase(solid)}: a home posture clear of the part (the pipes, the weld "
+                "cap and the clamp ring)",
             )  # fmt: skip

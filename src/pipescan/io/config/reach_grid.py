@@ -15,9 +15,11 @@ branch (tee)        ``weld.z0k``; ``weld.gamma``                    own +- 0.4 m
 ==================  ==============================================  ======================
 
 A ``--design KEY=LO:HI:N`` grid adds one more axis (a ``[design]`` key unless dotted). Each
-placement is planned quickly: ``motion.sample_time`` at least :data:`STUDY_SAMPLE_TIME` and
-``scan.span`` at most :data:`STUDY_SPAN_RAD` (closed welds) or :data:`STUDY_SPAN_M` (the seam),
-so a study answers where the arm reaches, not whether the whole plan passes.
+placement is planned quickly, over the config's whole scan: ``motion.sample_time`` at least
+:data:`STUDY_SAMPLE_TIME` and the sweeps of a meander :data:`STUDY_SPACING` apart at least, so
+that the arm is checked at every stretch of the weld; the surface overlap of such sparse
+sweeps is not judged (``pipescan reach`` leaves out the ``overlap`` check, which the clamp
+place does not change).
 """
 
 from __future__ import annotations
@@ -41,8 +43,7 @@ __all__ = [
     "POSITION_STEPS",
     "GAMMA_STEPS",
     "STUDY_SAMPLE_TIME",
-    "STUDY_SPAN_RAD",
-    "STUDY_SPAN_M",
+    "STUDY_SPACING",
     "StudyAxis",
     "ReachStudy",
     "parse_design_grid",
@@ -54,11 +55,9 @@ POSITION_RANGE_M = 0.4
 POSITION_STEPS = 9
 #: Steps of the tee's ``gamma`` over [-pi/4, pi/4].
 GAMMA_STEPS = 5
-#: The coarsest trajectory grid of a study [s] and its longest scan (closed welds [rad], the
-#: longitudinal seam [m]).
+#: The coarsest trajectory grid of a study [s] and the least spacing of its sweeps [m].
 STUDY_SAMPLE_TIME = 0.02
-STUDY_SPAN_RAD = 0.3
-STUDY_SPAN_M = 0.1
+STUDY_SPACING = 0.03
 
 #: The keys that move the clamp position per weld type (moved together by one offset).
 _POSITION = {
@@ -95,7 +94,7 @@ class ReachStudy:
     Attributes
     ----------
     tables : mapping
-        The config tables as read, ``motion.sample_time`` and ``scan.span`` made coarse/short.
+        The config tables as read, ``motion.sample_time`` and ``scan.spacing`` made coarse.
     axes : tuple of StudyAxis
         The clamp position first, then the tee's ``gamma``, then the design grid.
     source : str
@@ -252,11 +251,11 @@ def reach_study(
     motion = tables.setdefault("motion", {})
     sample_time = _number(tables, "motion", "sample_time", STUDY_SAMPLE_TIME)
     motion["sample_time"] = max(sample_time, STUDY_SAMPLE_TIME)
+    spacing = scan.get("spacing")
+    given = float(spacing) if isinstance(spacing, int | float) and not isinstance(spacing, bool) \
+        else 0.0  # fmt: skip
+    scan["spacing"] = max(given, STUDY_SPACING)
     extra: dict[str, float] = {}
     if weld_type == "longitudinal":
-        start = _number(tables, "scan", "start_angle", own[0])
-        scan["span"] = min(_number(tables, "scan", "span", STUDY_SPAN_M), STUDY_SPAN_M)
-        extra["scan.start_angle"] = start
-    else:
-        scan["span"] = min(_number(tables, "scan", "span", STUDY_SPAN_RAD), STUDY_SPAN_RAD)
+        extra["scan.start_angle"] = _number(tables, "scan", "start_angle", own[0])
     return ReachStudy(tables, tuple(axes), source, extra or None)

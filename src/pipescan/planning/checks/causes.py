@@ -46,6 +46,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pipescan.kinematics.manipulator import JOINT_NAMES, JointLimits
+from pipescan.planning.arm_clearance import solid_phrase
 from pipescan.planning.checks.report import Cause, Violation
 from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.samples import MotionKind
@@ -91,6 +92,8 @@ class CauseContext:
         (:attr:`~pipescan.planning.checks.joints.JointPositionCheck.worst_scan_pose`).
     spacing_d : float or None
         The sweep spacing of the plan [m] (for the overlap hint).
+    link_radius : tuple of 3 float or None
+        The link capsules' radii [m] (for the clearance hints).
     """
 
     limits: JointLimits
@@ -98,6 +101,7 @@ class CauseContext:
     motion: MotionSpec | None = None
     scan_poses: Mapping[tuple[int, bool], NDArray[np.float64]] = field(default_factory=dict)
     spacing_d: float | None = None
+    link_radius: tuple[float, float, float] | None = None
 
     def cartesian(self, segment: int | None) -> bool:
         """Whether ``segment`` moves along a curve (a whole-plan violation counts as one)."""
@@ -322,26 +326,33 @@ def _tilt(v: Violation, ctx: CauseContext) -> str:
 def _clearance(v: Violation, ctx: CauseContext) -> str:
     body = v.body or "the arm"
     what = {"holder": "the probe holder"}.get(body, body)
-    near = {"run": "the run pipe", "branch": "the branch pipe", "cap": "the weld cap"}.get(
-        v.solid or "", f"the {v.solid}" if v.solid else "the part")
+    near = solid_phrase(v.solid) if v.solid else "the part"
     where = (f"{1e3 * -v.value:.1f} mm inside {near}" if v.value < 0.0 else
              f"within {1e3 * v.value:.1f} mm of {near}")  # fmt: skip
     short = v.limit - v.value
+    limit = f"ChecksSpec.min_clearance = {1e3 * v.limit:.3g} mm"
     if not ctx.cartesian(v.segment):  # a joint-space move to or from the part
         return (f"{what} passes {where} during an approach or retract, and no lift along the "
-                f"surface normal clears it (ChecksSpec.min_clearance = {1e3 * v.limit:.3g} mm): "
-                f"raise MotionSpec.standoff by {_up_cm(short):.2f} m, or a MotionSpec.home from "
+                f"surface normal nor another turn posture clears it ({limit}): raise "
+                f"MotionSpec.standoff by {_up_cm(short):.2f} m, or a MotionSpec.home from "
                 "which the move to the part stays clear")  # fmt: skip
+    fixes, design = [], ""
     if body.startswith("link"):
         i = int(body[-1]) - 1
-        fix = (f"a thinner link (BodiesSpec.link_radius[{i}] less by at least "
-               f"{1e3 * short:.1f} mm), another clamp place ('pipescan reach' maps where the "
-               "plan passes) or another design")  # fmt: skip
+        radius = None if ctx.link_radius is None else ctx.link_radius[i]
+        if radius is None or short < radius:
+            fixes.append(f"a thinner link (BodiesSpec.link_radius[{i}] less by at least "
+                         f"{1e3 * short:.1f} mm)")  # fmt: skip
+        else:  # thinning the link cannot clear it
+            design = f", or another design (the link's radius is only {1e3 * radius:.3g} mm)"
     else:
-        fix = ("a smaller holder (BodiesSpec.holder_height, BodiesSpec.holder_length), a larger "
-               "ScanSpec.offset from the weld cap, or another clamp place ('pipescan reach')")
-    return (f"{what} comes {where} while scanning (ChecksSpec.min_clearance = "
-            f"{1e3 * v.limit:.3g} mm): {fix}")
+        fixes.append("a smaller holder (BodiesSpec.holder_length, BodiesSpec.holder_width or "
+                     "BodiesSpec.holder_height; which one depends on the face that comes "
+                     "nearest) or a larger ScanSpec.offset")  # fmt: skip
+    if v.solid == "clamp ring":
+        fixes.append("a narrower or thinner clamp ring (BodiesSpec.clamp_ring)")
+    fixes.append("another clamp place ('pipescan reach' maps where the plan passes)")
+    return f"{what} comes {where} while scanning ({limit}): " + ", or ".join(fixes) + design
 
 
 def _coverage(v: Violation, ctx: CauseContext) -> str:
@@ -403,8 +414,8 @@ def causes_of(violations: Sequence[Violation], context: CauseContext) -> tuple[C
         One per (kind, check, joint, side of the limit), so the ``d3`` over its max and under
         its min are two causes; the ``overlap`` of every side is one; the joint rates of the
         scan are one (its worst is the rate that needs the scan timed the slowest, so its hint
-        serves them all), those of the joint-space moves another; the clearance of each solid
-        is one on the scan and one on the transits.
+        serves them all), those of the joint-space moves another; the clearance of each body
+        from each solid is one on the scan and one on the transits.
     """
     groups: dict[tuple[str, str, str | None, bool], list[Violation]] = {}
     for v in violations:
@@ -412,8 +423,8 @@ def causes_of(violations: Sequence[Violation], context: CauseContext) -> tuple[C
         key = (kind, v.check, v.joint, _over(v) if v.check == "joint_position" else True)
         if kind == "joint_rate":  # one time scaling serves every joint and rate
             key = (kind, "", None, context.cartesian(v.segment))
-        elif kind == "clearance":  # per solid hit, the scan apart from the transits
-            key = (kind, v.check, v.solid, context.cartesian(v.segment))
+        elif kind == "clearance":  # per body and solid hit, the scan apart from the transits
+            key = (kind, f"{v.body} {v.solid}", None, context.cartesian(v.segment))
         groups.setdefault(key, []).append(v)
     out = []
     for (kind, _, _, _), group in groups.items():

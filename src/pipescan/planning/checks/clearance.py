@@ -27,14 +27,14 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import NDArray
 
-from pipescan.planning.arm_clearance import BODY_NAMES, ArmClearance
+from pipescan.planning.arm_clearance import BODY_NAMES, ArmClearance, solid_phrase
 from pipescan.planning.checks.report import Violation
 from pipescan.planning.checks.worst import Check, WorstPerSegment, worst_per_segment
 from pipescan.planning.samples import MotionKind, SampleBlock
 
 __all__ = [
     "CLEARANCE_TOL", "STRIDE", "STRIDE_TIME", "stride_for", "Anchor", "ClearanceCheck",
-    "bounded_distances", "solid_phrase",
+    "bounded_distances",
 ]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
@@ -167,13 +167,6 @@ def bounded_distances(
     last = rows[-1]
     return out, measured, Anchor(q[last].copy(), bool(on_surface[last]), int(side[last]),
                                  out[last].copy())  # fmt: skip
-
-
-def solid_phrase(name: str) -> str:
-    """A solid's name as a message says it (``"run"`` -> ``"the run pipe"``)."""
-    return {"run": "the run pipe", "branch": "the branch pipe", "cap": "the weld cap"}.get(
-        name, f"the {name}"
-    )
 
 
 class ClearanceCheck(Check):

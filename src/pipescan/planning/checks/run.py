@@ -100,6 +100,7 @@ class PlanChecks:
         context = CauseContext(
             self.limits, self.motions, self.motion, self.position.worst_scan_pose,
             None if spacing is None else spacing.d_m,
+            None if self.clearance is None else self.clearance.arm.link_radius,
         )  # fmt: skip
         sing, tilt = self.singularity, self.tilt
         return Report(
