@@ -19,6 +19,7 @@ CAUSE_MARKERS: dict[str, tuple[str, str, str]] = {
     "out_of_reach": ("x", "tab:red", "out of reach"),
     "clearance": ("^", "tab:orange", "clearance"),
     "joint_limit": ("s", "tab:purple", "joint limit"),
+    "home": ("v", "tab:brown", "home posture inside the part"),
     "": ("P", "tab:gray", "another cause, or not plannable (reach.csv)"),
 }
 
