@@ -163,6 +163,11 @@ def test_the_scene_draws_the_bodies_at_each_pose(plan, config):
     ax = fig.axes[1]
     (close,) = [c for c in ax.collections if (c.get_gid() or "").startswith("closeup-bodies-")]
     i = int(close.get_gid().rsplit("-", 1)[1])
+    # at the sample where a moving body comes nearest to the part, as the report says
+    at, clear = plan.report.clearance_at, plan.report.clearance_m
+    body = min(("link2", "link3", "holder"), key=lambda b: clear[b])
+    assert abs(traj.t[i] - at[body]["t_s"]) < 1e-9
+    assert f"{1e3 * clear[body]:.1f} mm" in ax.get_title()
     pts = np.asarray(close._faces)[~np.asarray(close._invalid_vertices, bool)].reshape(-1, 3)
     lo = np.array([ax.get_xlim()[0], ax.get_ylim()[0], ax.get_zlim()[0]])
     hi = np.array([ax.get_xlim()[1], ax.get_ylim()[1], ax.get_zlim()[1]])

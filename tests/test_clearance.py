@@ -227,6 +227,18 @@ def test_the_reported_clearance_is_close_to_the_smallest_over_every_sample():
         # the smallest of the samples measured: never below the smallest of all, and within
         # the little the distance dips between two measured samples of a smooth motion
         assert every[:, i].min() - 1e-12 <= reported[body] <= every[:, i].min() + 1e-6, body
+    # where: the sample at clearance_at's time has that clearance, off the solid named (link 2
+    # measured against each solid on its own, with the solids' own capsule distances)
+    at = plan.report.clearance_at
+    for i, body in enumerate(("link1", "link2", "link3", "holder")):
+        k = int(np.argmin(np.abs(traj.t - at[body]["t_s"])))
+        assert traj.segment[k] == at[body]["segment"]
+        assert every[k, i] == pytest.approx(reported[body], abs=1e-12)
+    k = int(np.argmin(np.abs(traj.t - at["link2"]["t_s"])))
+    a, b = link_segments(plan.manipulator.design, traj.q[k], r0=arm.link1_start)[1]
+    apart = {s.name: float(s.capsule_distance(a[None], b[None], cfg.bodies.link_radius[1])[0])
+             for s in (*arm.solids, arm.ring)}
+    assert min(apart, key=apart.get) == at["link2"]["solid"]
 
 
 def test_a_retract_through_the_pipe_is_lifted_along_the_normal_first():

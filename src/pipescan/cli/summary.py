@@ -103,8 +103,11 @@ def summary(streamed: StreamedPlan, written: list[Path]) -> str:
             f"segment {rep.max_tilt_segment} (<= {cfg.checks.tilt_limit_deg:g})"
         )
     if rep.clearance_m is not None:
-        bodies = ", ".join(f"{k} {v * 1e3:.1f}" for k, v in rep.clearance_m.items()
-                           if v is not None)  # fmt: skip
+        at = rep.clearance_at or {}
+        bodies = ", ".join(
+            f"{k} {v * 1e3:.1f}" + (f" ({at[k]['solid']})" if k in at else "")
+            for k, v in rep.clearance_m.items() if v is not None
+        )  # fmt: skip
         lines.append(f"  clearance min mm off the part: {bodies} (>= "
                      f"{cfg.checks.min_clearance * 1e3:g})")  # fmt: skip
     if sp.get("e_abs_m") is not None:

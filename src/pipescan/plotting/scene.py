@@ -47,7 +47,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from pipescan.planning.arm_clearance import ArmClearance
     from pipescan.planning.planner import Plan
 
-__all__ = ["SCENE_POSES", "front_pose", "pose_indices", "scene_figure"]
+__all__ = ["SCENE_POSES", "front_pose", "pose_indices", "scene_figure", "tightest_pose"]
 
 #: How many poses of the manipulator the 3D scene draws.
 SCENE_POSES = 4
@@ -120,6 +120,28 @@ def front_pose(plan: Plan, facing: float, *, aside: float = 25.0) -> int:
     lo, hi = np.quantile(off, [0.25, 0.75])
     target = min(max(math.radians(aside), float(lo)), float(hi))
     return int(idx[int(np.argmin(np.abs(off - target)))])
+
+
+def tightest_pose(plan: Plan) -> tuple[int, str] | None:
+    """The sample where a moving body of the arm comes nearest to the part (link 1, on the
+    clamp ring, is left out), and a phrase saying so; None without the clearance's places.
+
+    From ``report.clearance_at`` (the time of each body's smallest clearance) and
+    ``report.clearance_m``; the sample is the one nearest that time.
+    """
+    at, clear = plan.report.clearance_at, plan.report.clearance_m
+    if not at or not clear:
+        return None
+    moving = [b for b in ("link2", "link3", "holder") if b in at and clear.get(b) is not None]
+    if not moving:
+        return None
+    body = min(moving, key=lambda b: float(clear[b]))  # type: ignore[arg-type]
+    t = np.asarray(plan.trajectory.t)
+    i = int(np.argmin(np.abs(t - float(at[body]["t_s"]))))
+    name = {"holder": "the probe holder"}.get(body, body)
+    solid = {"run": "the run pipe", "branch": "the branch pipe", "cap": "the weld cap"}.get(
+        str(at[body]["solid"]), f"the {at[body]['solid']}")
+    return i, f"{name} {1e3 * float(clear[body]):.1f} mm off {solid}"  # type: ignore[arg-type]
 
 
 def draw_singular_varieties(
@@ -283,7 +305,11 @@ def _closeup(
     traj = plan.trajectory
     lo, hi = extent.scan_lo, extent.scan_hi
     azim = view_azimuth(lo, hi) - 10
-    pose = None if plan.arm is None else front_pose(plan, azim)
+    tight = None if plan.arm is None else tightest_pose(plan)
+    pose = None if plan.arm is None else front_pose(plan, azim) if tight is None else tight[0]
+    if tight is not None:  # face the pose where the arm comes nearest to the part
+        x = np.asarray(traj.x)[tight[0]]
+        azim = math.degrees(math.atan2(x[1], x[0])) + 20.0
     if plan.arm is not None and pose is not None:
         near = _near_probe(plan.arm, traj.q[pose], int(traj.side[pose]))
         lo, hi = np.minimum(lo, near.min(axis=0)), np.maximum(hi, near.max(axis=0))
@@ -313,6 +339,9 @@ def _closeup(
                     box=(box_lo, box_hi), gid=f"closeup-bodies-{i}")  # fmt: skip
         title = (f"Close-up: scan path by segment kind, the arm's bodies at "
                  f"t = {float(traj.t[i]) - float(traj.t[0]):.1f} s")  # fmt: skip
+        if tight is not None:  # the nearest the arm comes to the part
+            title = (f"Close-up at t = {float(traj.t[i]) - float(traj.t[0]):.1f} s, the arm "
+                     f"nearest the part: {tight[1]}")  # fmt: skip
     set_equal_3d(ax, np.stack([box_lo, box_hi]), pad=0.0, zoom=0.9)
     ax.view_init(elev=_CLOSE_ELEV, azim=azim)
     label_3d(ax)

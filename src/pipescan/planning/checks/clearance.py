@@ -186,7 +186,7 @@ class ClearanceCheck(Check):
     ----------
     min_clearance_m : dict of str to float or None
         The smallest signed distance of each body (:data:`BODY_NAMES`) over the samples fed
-        [m]; None before any.
+        [m]; None before any. :meth:`nearest_places` says where.
     """
 
     def __init__(self, arm: ArmClearance, min_clearance: float, *, stride: int = STRIDE) -> None:
@@ -201,6 +201,8 @@ class ClearanceCheck(Check):
             {} for _ in BODY_NAMES
         ]
         self._carry: Anchor | None = None
+        # per body: (t, segment, q, on surface, side) of its smallest clearance
+        self._nearest: list[tuple[float, int, FloatArray, bool, int] | None] = [None] * 4
 
     def update(self, block: SampleBlock, motions: Sequence[MotionKind]) -> None:
         if len(block) == 0:
@@ -213,15 +215,32 @@ class ClearanceCheck(Check):
                                                      carry=self._carry)
         for i, body in enumerate(BODY_NAMES):
             if measured.any():
-                low = float(d[measured, i].min())
-                old = self.min_clearance_m[body]
-                self.min_clearance_m[body] = low if old is None else min(old, low)
+                rows = np.flatnonzero(measured)
+                k = int(rows[np.argmin(d[rows, i])])
+                low, old = float(d[k, i]), self.min_clearance_m[body]
+                if old is None or low < old:  # the first of equal minima stays
+                    self.min_clearance_m[body] = low
+                    self._nearest[i] = (float(block.t[k]), int(block.segment[k]), q[k].copy(),
+                                        bool(on_surface[k]), int(side[k]))  # fmt: skip
             excess = self.limit - d[:, i] - CLEARANCE_TOL
             self._worst[i].update(block, excess, d[:, i])
             for k in worst_per_segment(excess, block.segment):
                 seg, e = int(block.segment[k]), float(excess[k])
                 if seg not in self._where[i] or e > self._where[i][seg][0]:
                     self._where[i][seg] = (e, q[k].copy(), bool(on_surface[k]), int(side[k]))
+
+    def nearest_places(self) -> dict[str, dict[str, float | int | str]] | None:
+        """Where each body comes nearest to the part: ``{body: {"t_s", "segment", "solid"}}``
+        (the time [s] and segment of its smallest clearance, and the solid it is nearest to
+        there); None before any sample."""
+        if any(n is None for n in self._nearest):
+            return None
+        out: dict[str, dict[str, float | int | str]] = {}
+        for i, body in enumerate(BODY_NAMES):
+            t, seg, q, surf, side = self._nearest[i]  # type: ignore[misc]
+            solid = self.arm.nearest_solids(q, on_surface=[surf], side=[side])[0][i]
+            out[body] = {"t_s": t, "segment": seg, "solid": solid}
+        return out
 
     def violations(self) -> list[Violation]:
         out = []

@@ -196,6 +196,7 @@ class Report:
     spacing: Mapping[str, float | str | None]
     inputs: Mapping[str, Jsonable] = field(default_factory=dict)
     clearance_m: Mapping[str, float | None] | None = None
+    clearance_at: Mapping[str, Mapping[str, float | int | str]] | None = None
     coverage: Mapping[str, Jsonable] | None = None
     causes: tuple[Cause, ...] = ()
     slowdowns: tuple[Mapping[str, Jsonable], ...] = ()

@@ -123,6 +123,7 @@ class PlanChecks:
             spacing={} if spacing is None else spacing.to_dict(),
             inputs=dict(inputs or {}),
             clearance_m=None if self.clearance is None else dict(self.clearance.min_clearance_m),
+            clearance_at=None if self.clearance is None else self.clearance.nearest_places(),
             coverage=None if coverage is None else coverage_summary(coverage),
             causes=causes_of(violations, context),
         )  # fmt: skip
