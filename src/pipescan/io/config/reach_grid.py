@@ -197,7 +197,10 @@ def axis_label(column: str) -> str:
     if column == "weld.gamma":
         return f"{column} [rad]"
     positions = {f"weld.{k}" for keys in _POSITION.values() for k in keys}
-    return f"{column} [m]" if column in positions else column
+    lengths = {f"design.{k}" for k in ("a1", "a4", "xk", "yk", "zk")}
+    if column in positions or column in lengths:
+        return f"{column} [m]"
+    return f"{column} [rad]" if column == "design.phik" else column
 
 
 def reach_study(
