@@ -104,16 +104,6 @@ def _line(text: str) -> str:
     return one_line(text, 200)
 
 
-def _map_cause(cause: str) -> str:
-    """How the map marks a placement's cause: a cause kind, ``home`` for a home posture that
-    this placement puts inside the part (bad input there), else ``""``."""
-    from pipescan.planning.checks.causes import CAUSE_KINDS
-
-    if cause in CAUSE_KINDS:
-        return cause
-    return "home" if cause.startswith("motion.home = ") and " inside " in cause else ""
-
-
 def _csv_text(columns: tuple[str, ...], rows: list[tuple[tuple[float, ...], bool, str]]) -> str:
     import csv
     import io
@@ -131,7 +121,7 @@ def _reach(args: argparse.Namespace) -> int:
     from pipescan.errors import InputError
     from pipescan.io.atomic import atomic_write_text
     from pipescan.io.config import config_from_dict
-    from pipescan.io.config.reach_grid import axis_label, reach_study
+    from pipescan.io.config.reach_grid import axis_label, map_cause, reach_study
     from pipescan.plotting.reach_map import save_reach_map
 
     study = reach_study(args.config, args.design, half_range=args.half_range, steps=args.steps)
@@ -163,7 +153,7 @@ def _reach(args: argparse.Namespace) -> int:
     save_reach_map(out / "reach.png", x, [r[0] for r in results], y=y, own=(own[0], own_y),
                    x_label=axis_label(first.columns[0]),
                    y_label="" if second is None else axis_label(second.columns[0]),
-                   causes=[_map_cause(cause) for _, cause in results],
+                   causes=[map_cause(cause) for _, cause in results],
                    panel=None if third is None else [v[at] for v in placements],
                    panel_label="" if third is None else third.columns[0],
                    own_panel=None if third is None else own[at])  # fmt: skip

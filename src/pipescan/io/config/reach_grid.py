@@ -39,6 +39,7 @@ from .keys import KEYS, Shape, weld_keys
 
 __all__ = [
     "axis_label",
+    "map_cause",
     "POSITION_RANGE_M",
     "POSITION_STEPS",
     "GAMMA_STEPS",
@@ -201,6 +202,17 @@ def axis_label(column: str) -> str:
     if column in positions or column in lengths:
         return f"{column} [m]"
     return f"{column} [rad]" if column == "design.phik" else column
+
+
+def map_cause(cause: str) -> str:
+    """How the map marks a placement's ``cause`` (``reach.csv``'s column): a cause kind as is,
+    ``"home"`` for the one-line error of a home posture that the placement puts inside the
+    part (the home is fixed to the manipulator, the part moves), else ``""``."""
+    from pipescan.planning.checks.causes import CAUSE_KINDS
+
+    if cause in CAUSE_KINDS:
+        return cause
+    return "home" if cause.startswith("motion.home = ") and " inside " in cause else ""
 
 
 def reach_study(
