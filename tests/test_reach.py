@@ -123,12 +123,13 @@ def test_a_slide_hitting_the_run_pipe_away_from_the_start_fails_the_study_as_the
 
 
 def test_a_placement_that_puts_home_inside_the_part_is_marked_as_such(tmp_path):
+    from pipescan.errors import ConfigError
     from pipescan.io.config import config_from_dict
     from pipescan.io.config.reach_grid import map_cause
 
     study = reach_study(None, half_range=0.4, steps=2)  # the default tee, weld 0.4 m higher
     high = max(study.placements(), key=lambda v: v[0])
-    with pytest.raises(Exception) as info:
+    with pytest.raises(ConfigError) as info:
         config_from_dict(study.tables_at(high))
     line = str(info.value)
     assert line.startswith("motion.home = ") and "inside" in line
