@@ -13,11 +13,18 @@ onto the plane across the axis), against a half-space and against a slab. A soli
 :class:`Intersection` of such pieces (a pipe that ends in a plane, a weld cap) takes the largest
 of the pieces' distances: a lower bound of its distance, exact whenever one piece decides it,
 never larger than the truth. Solids with no closed form for capsules and boxes (the elbow's
-torus, a plug-in weld's part) sample the body: points ``step`` apart along a capsule's segment,
-or a grid ``step`` apart on a box's faces, and subtract the largest distance from any body point
-to the nearest sample (``step / 2``, ``step / sqrt 2``), which is again a lower bound because a
-signed distance changes by at most the distance moved. A body whose bounding sphere is farther
-than ``far`` from such a solid is not sampled; its bound from the sphere is returned.
+torus, a plug-in weld's part) and intersections with such a part refine the body by branch and
+bound (:mod:`~pipescan.geometry.solids.refine`): a capsule's segment is cut into four pieces,
+a box's faces into patches at most ``10 step`` long; the solid bounds its distance below over
+each (:meth:`Solid.patch_distance`: from the value at the centre less the farthest point's distance,
+a signed distance changing by at most the distance moved; the torus and the cylinder to second
+order, from the gradient and a bound on the curvature; half-spaces and slabs exactly), and the
+pieces whose bound is more than ``step / 4`` below the smallest value found are halved, down to
+pieces ``step`` long. The answer, the smallest bound left, is a lower bound within ``step / 4``
+of the truth wherever the finest pieces are bounded to second order (the torus off its core
+circle and axis), else within ``step / 2`` (capsules) and ``step / sqrt 2`` (boxes). A body
+bounded farther than ``far`` from such a solid (by its bounding sphere first, or a piece while
+refined) may return that bound.
 """
 
 from pipescan.geometry.solids.base import DEFAULT_STEP, Solid, box_vertices

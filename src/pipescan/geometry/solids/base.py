@@ -1,4 +1,4 @@
-"""The solid protocol, box helpers and the sampled distances of bodies from any solid."""
+"""The solid protocol, box helpers and the refined distances of bodies from any solid."""
 
 from __future__ import annotations
 
@@ -10,19 +10,29 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import InputError
+from pipescan.geometry.solids.refine import lowest_on_patches
 
-__all__ = ["DEFAULT_STEP", "FloatArray", "Solid", "box_vertices", "point_segment_2d", "unit_vector"]
+__all__ = [
+    "DEFAULT_STEP", "FloatArray", "Solid", "box_vertices", "patch_reach", "point_segment_2d",
+    "taylor_patch", "unit_vector",
+]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 
-#: Spacing [m] of the samples of a body against a solid with no closed form.
+#: The finest patch [m] a body is cut into against a solid with no closed form.
 DEFAULT_STEP = 0.002
 
-#: Rows of a body sampled at once (bounds the memory of the sampled distances).
+#: Rows of a body refined at once (bounds the memory of the refinement).
 _CHUNK = 1024
 
-#: Samples of the first, coarse pass along a segment.
-_COARSE = 17
+#: Patches a segment is first cut into.
+_SEGMENT_PIECES = 4
+
+#: The first patches of a box's face are at most this many ``step`` long.
+_FACE_PIECE = 10.0
+
+#: A patch is refined while its bound is more than ``step`` times this below the best value.
+_SLACK = 0.25
 
 # The box's twelve edges as pairs of vertex indices; vertex k has signs (bit 0, 1, 2) of k.
 _EDGES = np.array([(k, k | (1 << a)) for a in range(3) for k in range(8) if not k & (1 << a)])
@@ -92,6 +102,31 @@ class Solid(abc.ABC):
         ndarray, shape (...)
         """
 
+    def patch_distance(
+        self, centre: FloatArray, u: FloatArray, v: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """A lower bound of the signed distance over parallelograms, and its value at a point of
+        each (an upper bound of the smallest value).
+
+        The patches are ``centre + a u + b v`` with ``|a|, |b| <= 1``. Here from the value at
+        the centre less the farthest a patch point lies from it (a signed distance changes by
+        at most the distance moved); solids that know more override it.
+
+        Parameters
+        ----------
+        centre, u, v : ndarray, shape (m, 3) [m]
+            Centres and half edges.
+
+        Returns
+        -------
+        lower : ndarray, shape (m,) [m]
+        point : ndarray, shape (m, 3) [m]
+        value : ndarray, shape (m,) [m]
+            The signed distance at ``point``.
+        """
+        value = self.distance(centre)
+        return value - patch_reach(u, v), centre, value
+
     def capsule_distance(
         self,
         a: ArrayLike,
@@ -101,7 +136,7 @@ class Solid(abc.ABC):
         step: float = DEFAULT_STEP,
         far: float | FloatArray = math.inf,
     ) -> FloatArray:
-        """Smallest signed distance of capsules (a lower bound within ``step / 2``) [m].
+        """Smallest signed distance of capsules (a lower bound; see the module's text) [m].
 
         Parameters
         ----------
@@ -109,9 +144,12 @@ class Solid(abc.ABC):
             Ends of the capsules' segments.
         radius : float [m]
         step : float [m]
-            Spacing of the samples along a segment (solids without a closed form).
+            The finest piece a segment is cut into (solids without a closed form): the bound
+            is within ``step / 4`` of the truth, or ``step / 2`` where the solid bounds a
+            piece from its value at the centre alone.
         far : float or ndarray, shape (n,) [m]
-            A capsule whose bounding sphere is at least this far off is not sampled.
+            A capsule bounded at least this far off (by its bounding sphere, or while refined)
+            may return that bound.
 
         Returns
         -------
@@ -120,13 +158,23 @@ class Solid(abc.ABC):
         pa, pb = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
         length = np.linalg.norm(pb - pa, axis=-1)
         bound = self.distance(0.5 * (pa + pb)) - 0.5 * length - radius
-        near = np.flatnonzero(bound < far)
+        limit = np.broadcast_to(np.asarray(far, dtype=float), bound.shape)
+        near = np.flatnonzero(bound < limit)
         if near.size == 0:
             return bound
         out = bound.copy()
+        k = _SEGMENT_PIECES
+        t = (np.arange(k) + 0.5) / k
         for lo in range(0, near.size, _CHUNK):
             rows = near[lo : lo + _CHUNK]
-            out[rows] = _sampled_segment(self.distance, pa[rows], pb[rows], step) - radius
+            a0, d = pa[rows], pb[rows] - pa[rows]
+            centre = (a0[:, None, :] + t[None, :, None] * d[:, None, :]).reshape(-1, 3)
+            u = np.repeat(d / (2 * k), k, axis=0)
+            row = np.repeat(np.arange(rows.size), k)
+            low = lowest_on_patches(self.patch_distance, row, centre, u, np.zeros_like(u),
+                                    rows.size, far=limit[rows] + radius, slack=_SLACK * step,
+                                    floor=step)  # fmt: skip
+            out[rows] = low - radius
         return out
 
     def box_distance(
@@ -138,7 +186,9 @@ class Solid(abc.ABC):
         step: float = DEFAULT_STEP,
         far: float | FloatArray = math.inf,
     ) -> FloatArray:
-        """Smallest signed distance of boxes (a lower bound within ``step / sqrt 2``) [m].
+        """Smallest signed distance of boxes' faces (a lower bound; see the module's text) [m].
+
+        The faces' smallest distance is the box's wherever the box is outside the solid.
 
         Parameters
         ----------
@@ -148,9 +198,12 @@ class Solid(abc.ABC):
         half : array_like, shape (3,) [m]
             Half sizes (the same for every row).
         step : float [m]
-            Spacing of the grid on the faces (solids without a closed form).
+            The finest patch a face is cut into (solids without a closed form): the bound is
+            within ``step / 4`` of the truth, or ``step / sqrt 2`` where the solid bounds a
+            patch from its value at the centre alone.
         far : float or ndarray, shape (n,) [m]
-            A box whose bounding sphere is at least this far off is not sampled.
+            A box bounded at least this far off (by its bounding sphere, or while refined) may
+            return that bound.
 
         Returns
         -------
@@ -160,64 +213,96 @@ class Solid(abc.ABC):
         ax = np.asarray(axes, dtype=float)
         h = np.asarray(half, dtype=float).reshape(3)
         bound = self.distance(c) - float(np.linalg.norm(h))
-        near = np.flatnonzero(bound < far)
+        limit = np.broadcast_to(np.asarray(far, dtype=float), bound.shape)
+        near = np.flatnonzero(bound < limit)
         if near.size == 0:
             return bound
-        local, gap = _face_grid(h, step)
+        local, lu, lv = _face_patches(h, _FACE_PIECE * step)
+        k = local.shape[0]
         out = bound.copy()
         for lo in range(0, near.size, _CHUNK):
             rows = near[lo : lo + _CHUNK]
-            pts = c[rows, None, :] + np.einsum("ki,nij->nkj", local, ax[rows])
-            out[rows] = self.distance(pts).min(axis=1) - gap
+            frame = ax[rows]
+            pts = (c[rows, None, :] + np.einsum("ki,nij->nkj", local, frame)).reshape(-1, 3)
+            u = np.einsum("ki,nij->nkj", lu, frame).reshape(-1, 3)
+            v = np.einsum("ki,nij->nkj", lv, frame).reshape(-1, 3)
+            row = np.repeat(np.arange(rows.size), k)
+            out[rows] = lowest_on_patches(self.patch_distance, row, pts, u, v, rows.size,
+                                          far=limit[rows], slack=_SLACK * step,
+                                          floor=step)  # fmt: skip
         return out
 
 
-def _sampled_segment(
-    f: Callable[[ArrayLike], FloatArray], a: FloatArray, b: FloatArray, step: float
-) -> FloatArray:
-    """Lower bound of the minimum of a 1-Lipschitz ``f`` on the segments ``a b``, shape (n,).
+def patch_reach(u: FloatArray, v: FloatArray) -> FloatArray:
+    """How far the farthest point of the patches ``c + a u + b v`` (``|a|, |b| <= 1``) lies
+    from their centres, shape (m,) [m]: the longer half diagonal."""
+    return np.sqrt(np.maximum(np.einsum("ij,ij->i", u + v, u + v),
+                              np.einsum("ij,ij->i", u - v, u - v)))  # fmt: skip
 
-    ``f`` is sampled at :data:`_COARSE` points (each bounds the stretch within half a spacing
-    by its value less that half spacing); the stretch of the lowest bound is sampled again at
-    spacing ``step`` (its bound the finer one), until the lowest bound is a fine one.
+
+def taylor_patch(
+    distance: Callable[[ArrayLike], FloatArray],
+    centre: FloatArray,
+    u: FloatArray,
+    v: FloatArray,
+    value: FloatArray,
+    gradient: FloatArray,
+    bend: FloatArray,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """A patch bound (:meth:`Solid.patch_distance`) from the value and gradient at the centres
+    and a bound on how fast the distance bends down across each patch.
+
+    Where the distance is twice differentiable across a patch with every second derivative at
+    least ``-bend`` (``bend >= 0``; ``inf`` where not known), Taylor's theorem with the
+    remainder bounds it below by ``value - |g . u| - |g . v| - bend reach^2 / 2`` (``reach``
+    from :func:`patch_reach`), and by ``value - reach`` everywhere (a signed distance is
+    1-Lipschitz); the larger is returned. A convex distance (``bend = 0``) may take a
+    subgradient, zero where it has a kink. The point is the patch's corner lowest along the
+    gradient, or the centre if that is lower.
+
+    Parameters
+    ----------
+    distance : callable
+        The solid's signed distance of points.
+    centre, u, v : ndarray, shape (m, 3) [m]
+    value : ndarray, shape (m,) [m]
+        The distance at the centres.
+    gradient : ndarray, shape (m, 3)
+        Its gradient there (any finite vector where ``bend`` is ``inf``).
+    bend : ndarray, shape (m,) [1/m]
+
+    Returns
+    -------
+    lower, point, value : as :meth:`Solid.patch_distance`
     """
-    n, d = a.shape[0], b - a
-    length = np.linalg.norm(d, axis=-1)
-    t = np.linspace(0.0, 1.0, _COARSE)
-    coarse = f(a[:, None, :] + t[None, :, None] * d[:, None, :])  # (n, C)
-    cell = length / (_COARSE - 1)
-    bounds = coarse - 0.5 * cell[:, None]
-    m = max(2, int(math.ceil(float(cell.max()) / step)) + 1)
-    u = np.linspace(-0.5, 0.5, m) / (_COARSE - 1)  # the stretch around a sample
-    refined = np.zeros(bounds.shape, dtype=bool)
-    rows = np.arange(n)
-    for _ in range(_COARSE):  # refine the stretch of the lowest bound until it is a refined one
-        j = np.argmin(bounds, axis=1)
-        todo = np.flatnonzero(~refined[rows, j])
-        if todo.size == 0:
-            break
-        jt = j[todo]
-        tt = np.clip(t[jt][:, None] + u[None, :], 0.0, 1.0)
-        fine = f(a[todo, None, :] + tt[..., None] * d[todo, None, :]).min(axis=1)
-        fine_bound = fine - 0.5 * length[todo] / ((_COARSE - 1) * (m - 1))
-        bounds[todo, jt] = np.maximum(bounds[todo, jt], fine_bound)
-        refined[todo, jt] = True
-    return bounds.min(axis=1)
+    reach = patch_reach(u, v)
+    gu, gv = np.einsum("ij,ij->i", gradient, u), np.einsum("ij,ij->i", gradient, v)
+    known = np.isfinite(bend)
+    second = value - np.abs(gu) - np.abs(gv) - 0.5 * np.where(known, bend, 0.0) * reach**2
+    lower = np.where(known, np.maximum(second, value - reach), value - reach)
+    corner = centre - np.sign(gu)[:, None] * u - np.sign(gv)[:, None] * v
+    at_corner = distance(corner)
+    lowest = at_corner < value
+    return lower, np.where(lowest[:, None], corner, centre), np.minimum(at_corner, value)
 
 
-def _face_grid(half: FloatArray, step: float) -> tuple[FloatArray, float]:
-    """Points on the faces of a box of half sizes ``half`` (local frame), and the largest
-    distance from a face point to its nearest grid point."""
-    counts = [max(2, int(math.ceil(2.0 * h / step)) + 1) for h in half]
-    spacing = [2.0 * h / (n - 1) for h, n in zip(half, counts, strict=True)]
-    pts = []
+def _face_patches(half: FloatArray, piece: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The first patches of the six faces of a box of half sizes ``half`` (local frame), each at
+    most ``piece`` long: their centres, shape (k, 3), and half edges, shape (k, 3) each."""
+    counts = [max(1, int(math.ceil(2.0 * h / piece - 1e-9))) for h in half]
+    centres, us, vs = [], [], []
     for axis in range(3):
         i, j = [k for k in range(3) if k != axis]
-        u, v = np.meshgrid(np.linspace(-half[i], half[i], counts[i]),
-                           np.linspace(-half[j], half[j], counts[j]), indexing="ij")  # fmt: skip
+        hi, hj = half[i] / counts[i], half[j] / counts[j]
+        a = -half[i] + (2 * np.arange(counts[i]) + 1) * hi
+        b = -half[j] + (2 * np.arange(counts[j]) + 1) * hj
+        ua, vb = np.meshgrid(a, b, indexing="ij")
         for sign in (-1.0, 1.0):
-            p = np.zeros(u.shape + (3,))
-            p[..., axis], p[..., i], p[..., j] = sign * half[axis], u, v
-            pts.append(p.reshape(-1, 3))
-    gap = max(math.hypot(spacing[i], spacing[j]) / 2.0 for i, j in ((0, 1), (0, 2), (1, 2)))
-    return np.concatenate(pts), gap
+            p = np.zeros(ua.shape + (3,))
+            p[..., axis], p[..., i], p[..., j] = sign * half[axis], ua, vb
+            centres.append(p.reshape(-1, 3))
+            u, v = np.zeros((ua.size, 3)), np.zeros((ua.size, 3))
+            u[:, i], v[:, j] = hi, hj
+            us.append(u)
+            vs.append(v)
+    return np.concatenate(centres), np.concatenate(us), np.concatenate(vs)

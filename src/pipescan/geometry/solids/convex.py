@@ -18,6 +18,7 @@ from pipescan.geometry.solids.base import (
     FloatArray,
     Solid,
     point_segment_2d,
+    taylor_patch,
     unit_vector,
 )
 
@@ -58,6 +59,19 @@ class Cylinder(Solid):
     def distance(self, points: ArrayLike) -> FloatArray:
         x, y = self._plane(points)
         return np.hypot(x, y) - self.radius
+
+    def patch_distance(
+        self, centre: FloatArray, u: FloatArray, v: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The distance is convex: bounded below by its tangent plane at the centre (a
+        subgradient, zero on the axis). Shapes and units as :meth:`Solid.patch_distance`."""
+        x, y = self._plane(centre)
+        rad = np.hypot(x, y)
+        scale = np.where(rad > 0.0, 1.0 / np.where(rad > 0.0, rad, 1.0), 0.0)
+        gradient = (scale * x)[:, None] * self.across[:, 0] \
+            + (scale * y)[:, None] * self.across[:, 1]  # fmt: skip
+        return taylor_patch(self.distance, centre, u, v, rad - self.radius, gradient,
+                            np.zeros(rad.shape))  # fmt: skip
 
     def capsule_distance(
         self,
@@ -117,6 +131,15 @@ class HalfSpace(Solid):
     def distance(self, points: ArrayLike) -> FloatArray:
         return (np.asarray(points, dtype=float) - self.point) @ self.normal
 
+    def patch_distance(
+        self, centre: FloatArray, u: FloatArray, v: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Exact: the corner lowest along the normal. As :meth:`Solid.patch_distance`."""
+        nu, nv = u @ self.normal, v @ self.normal
+        point = centre - np.sign(nu)[:, None] * u - np.sign(nv)[:, None] * v
+        lower = self.distance(centre) - np.abs(nu) - np.abs(nv)
+        return lower, point, lower
+
     def capsule_distance(
         self,
         a: ArrayLike,
@@ -166,6 +189,19 @@ class Slab(Solid):
     def distance(self, points: ArrayLike) -> FloatArray:
         return np.abs(self._height(points)) - self.half_width
 
+    def patch_distance(
+        self, centre: FloatArray, u: FloatArray, v: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Exact: the patch's heights span ``h -+ (|n . u| + |n . v|)``; the point is one of
+        the height nearest the mid-plane. As :meth:`Solid.patch_distance`."""
+        h, nu, nv = self._height(centre), u @ self.normal, v @ self.normal
+        reach = np.abs(nu) + np.abs(nv)
+        want = np.clip(0.0, h - reach, h + reach) - h  # the height change to the nearest
+        a = np.clip(want / np.where(nu != 0.0, nu, 1.0), -1.0, 1.0) * (nu != 0.0)
+        b = np.clip((want - a * nu) / np.where(nv != 0.0, nv, 1.0), -1.0, 1.0) * (nv != 0.0)
+        point = centre + a[:, None] * u + b[:, None] * v
+        return self._interval(h - reach, h + reach), point, self.distance(point)
+
     def _interval(self, lo: FloatArray, hi: FloatArray) -> FloatArray:
         """Distance of the height interval ``[lo, hi]`` from the slab."""
         return np.where((lo <= 0.0) & (hi >= 0.0), 0.0, np.minimum(np.abs(lo), np.abs(hi))) \
@@ -212,6 +248,12 @@ class Inflated(Solid):
     def distance(self, points: ArrayLike) -> FloatArray:
         return self.solid.distance(points) - self.by
 
+    def patch_distance(
+        self, centre: FloatArray, u: FloatArray, v: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        lower, point, value = self.solid.patch_distance(centre, u, v)
+        return lower - self.by, point, value - self.by
+
     def capsule_distance(
         self,
         a: ArrayLike,
@@ -249,6 +291,9 @@ class Intersection(Solid):
     For a capsule near the solid (closer than ``far`` by the parts' own bounds) whose parts are
     all convex, the largest of the parts' point distances, a convex function along the segment,
     is minimized by golden-section search; boxes take the largest of the parts' box distances.
+    Where a part is not convex, the body is refined on patches against the solid as a whole
+    (:meth:`patch_distance`, the base class's refinement), that part bounded by its body's
+    bounding sphere alone before.
     """
 
     name: str
@@ -261,6 +306,18 @@ class Intersection(Solid):
     def distance(self, points: ArrayLike) -> FloatArray:
         return np.max([p.distance(points) for p in self.parts], axis=0)
 
+    def patch_distance(
+        self, centre: FloatArray, u: FloatArray, v: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The largest of the parts' bounds; the point is that of the part bounded highest.
+        As :meth:`Solid.patch_distance`."""
+        each = [p.patch_distance(centre, u, v) for p in self.parts]
+        lower = np.array([e[0] for e in each])
+        top = lower.argmax(axis=0)
+        points = np.array([e[1] for e in each])
+        point = np.take_along_axis(points, top[None, :, None], axis=0)[0]
+        return lower.max(axis=0), point, self.distance(point)
+
     def capsule_distance(
         self,
         a: ArrayLike,
@@ -270,9 +327,13 @@ class Intersection(Solid):
         step: float = DEFAULT_STEP,
         far: float | FloatArray = math.inf,
     ) -> FloatArray:
-        each = np.array([p.capsule_distance(a, b, radius, step=step, far=far) for p in self.parts])
+        # a part that is not convex: its bounding sphere's bound (far = -inf); refined below
+        each = np.array([p.capsule_distance(a, b, radius, step=step,
+                                            far=far if p.convex else -math.inf)
+                         for p in self.parts])  # fmt: skip
         bound = each.max(axis=0)
-        rows = np.flatnonzero(bound < far)
+        limit = np.broadcast_to(np.asarray(far, dtype=float), bound.shape)
+        rows = np.flatnonzero(bound < limit)
         if rows.size == 0:
             return bound
         pa, pb = np.asarray(a, dtype=float)[rows], np.asarray(b, dtype=float)[rows]
@@ -287,8 +348,8 @@ class Intersection(Solid):
         out = bound.copy()
         if self.convex:
             found = _golden_min(self.distance, pa, pb) - radius
-        else:  # sampled along the segment (the base class's bound)
-            found = Solid.capsule_distance(self, pa, pb, radius, step=step)
+        else:  # refined along the segment (the base class's bound)
+            found = Solid.capsule_distance(self, pa, pb, radius, step=step, far=limit[rows])
         out[rows] = np.maximum(bound[rows], found)
         return out
 
@@ -301,14 +362,18 @@ class Intersection(Solid):
         step: float = DEFAULT_STEP,
         far: float | FloatArray = math.inf,
     ) -> FloatArray:
-        bound = np.max([p.box_distance(centre, axes, half, step=step, far=far)
+        # a part that is not convex: its bounding sphere's bound (far = -inf); refined below
+        bound = np.max([p.box_distance(centre, axes, half, step=step,
+                                       far=far if p.convex else -math.inf)
                         for p in self.parts], axis=0)  # fmt: skip
-        rows = np.flatnonzero(bound < far)
+        limit = np.broadcast_to(np.asarray(far, dtype=float), bound.shape)
+        rows = np.flatnonzero(bound < limit)
         if rows.size == 0 or self.convex:
             return bound
         c, ax = np.asarray(centre, dtype=float)[rows], np.asarray(axes, dtype=float)[rows]
-        out = bound.copy()  # not convex: sampled on the faces (the base class's bound)
-        out[rows] = np.maximum(bound[rows], Solid.box_distance(self, c, ax, half, step=step))
+        out = bound.copy()  # not convex: refined on the faces (the base class's bound)
+        found = Solid.box_distance(self, c, ax, half, step=step, far=limit[rows])
+        out[rows] = np.maximum(bound[rows], found)
         return out
 
 
