@@ -15,16 +15,16 @@ of the pieces' distances: a lower bound of its distance, exact whenever one piec
 never larger than the truth. Solids with no closed form for capsules and boxes (the elbow's
 torus, a plug-in weld's part) and intersections with such a part refine the body by branch and
 bound (:mod:`~pipescan.geometry.solids.refine`): a capsule's segment is cut into four pieces,
-a box's faces into patches at most ``10 step`` long; the solid bounds its distance below over
-each (:meth:`Solid.patch_distance`: from the value at the centre less the farthest point's distance,
-a signed distance changing by at most the distance moved; the torus and the cylinder to second
-order, from the gradient and a bound on the curvature; half-spaces and slabs exactly), and the
-pieces whose bound is more than ``step / 4`` below the smallest value found are halved, down to
-pieces ``step`` long. The answer, the smallest bound left, is a lower bound within ``step / 4``
-of the truth wherever the finest pieces are bounded to second order (the torus off its core
-circle and axis), else within ``step / 2`` (capsules) and ``step / sqrt 2`` (boxes). A body
-bounded farther than ``far`` from such a solid (by its bounding sphere first, or a piece while
-refined) may return that bound.
+a box's faces into patches at most ``10 step`` long, and the solid bounds its distance below
+over each (:meth:`Solid.patch_distance`): by the value at the centre less the farthest point's
+distance, a signed distance changing by at most the distance moved; the torus better, to
+second order, from its gradient and a bound on its curvature; the cylinder from its tangent
+plane (its distance is convex); half-spaces and slabs exactly. The pieces whose bound is more
+than ``step / 4`` below the smallest value found are halved, down to pieces ``step`` long. The
+answer, the smallest bound left, is a lower bound within ``step / 4`` of the truth wherever the
+finest pieces are bounded to second order (the torus off its core circle and axis), else within
+``step / 2`` (capsules) and ``step / sqrt 2`` (boxes). A body bounded farther than ``far`` from
+such a solid (by its bounding sphere first, or a piece while refined) may return that bound.
 """
 
 from pipescan.geometry.solids.base import DEFAULT_STEP, Solid, box_vertices
