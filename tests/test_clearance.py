@@ -358,3 +358,18 @@ def test_the_clearance_check_is_the_same_however_a_real_plan_is_cut(split):
     assert whole[0] == plan.report.clearance_m
     for sizes in ([1, 5, 3, 700], [37] * 200, [8] * 40 + [1001]):
         assert fed(sizes) == whole
+
+
+def test_a_box_the_pipe_axis_runs_through_is_a_pipe_radius_inside():
+    # a 4 cm cube on the axis of a 0.3 m pipe, turned every way: its deepest point is on the axis
+    cyl = Cylinder("pipe", 0.3, np.zeros(3), np.array([0.0, 0.0, 1.0]))
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        axes = np.linalg.qr(rng.standard_normal((3, 3)))[0]
+        centre = np.array([0.01, -0.005, 0.2])
+        got = float(cyl.box_distance(centre[None], axes[None], np.full(3, 0.02))[0])
+        pts = _box_points(centre, axes, np.full(3, 0.02), n=61)
+        inner = np.linspace(-0.02, 0.02, 41)  # the box's inside too: the axis passes there
+        grid = np.stack(np.meshgrid(inner, inner, inner, indexing="ij"), -1).reshape(-1, 3)
+        ref = float(cyl.distance(np.concatenate([pts, grid @ axes + centre])).min())
+        assert ref - 1e-3 <= got <= ref + 1e-12 and got < -0.299

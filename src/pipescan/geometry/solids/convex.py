@@ -8,7 +8,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from pipescan.errors import InputError
 from pipescan.geometry.solids.base import (
@@ -106,9 +106,27 @@ class Cylinder(Solid):
         i, j = _EDGES[:, 0], _EDGES[:, 1]  # the twelve edges, projected across the axis
         x, y = xy[..., 0], xy[..., 1]
         best = point_segment_2d(x[:, i], y[:, i], x[:, j], y[:, j]).min(axis=-1)
+        # where the axis runs through the box its projection holds the axis: nearest at 0
+        best = np.where(_line_meets_box(self.origin, self.axis, np.asarray(centre, float)[rows],
+                                        np.asarray(axes, float)[rows], h), 0.0, best)  # fmt: skip
         out = bound.copy()
         out[rows] = best - self.radius
         return out
+
+
+def _line_meets_box(
+    origin: FloatArray, direction: FloatArray, centre: FloatArray, axes: FloatArray,
+    half: FloatArray,
+) -> NDArray[np.bool_]:
+    """Whether the line ``origin + t direction`` meets each box (slab test), shape (n,)."""
+    o = np.einsum("nij,nj->ni", axes, origin - centre)  # the line in each box's frame
+    d = axes @ direction
+    safe = np.where(np.abs(d) > 1e-15, d, 1.0)
+    t0, t1 = (-half - o) / safe, (half - o) / safe
+    lo = np.where(np.abs(d) > 1e-15, np.minimum(t0, t1), -np.inf)
+    hi = np.where(np.abs(d) > 1e-15, np.maximum(t0, t1), np.inf)
+    parallel_out = (np.abs(d) <= 1e-15) & (np.abs(o) > half)
+    return np.asarray((lo.max(axis=1) <= hi.min(axis=1)) & ~parallel_out.any(axis=1))
 
 
 @dataclass(frozen=True)
