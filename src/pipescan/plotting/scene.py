@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 
 from pipescan.kinematics.bodies import link_segments
 from pipescan.kinematics.chain import link_points
+from pipescan.planning.arm_clearance import solid_phrase
 from pipescan.plotting.bodies3d import (
     HOLDER_ALPHA,
     HOLDER_RGB,
@@ -139,8 +140,7 @@ def tightest_pose(plan: Plan) -> tuple[int, str] | None:
     t = np.asarray(plan.trajectory.t)
     i = int(np.argmin(np.abs(t - float(at[body]["t_s"]))))
     name = {"holder": "the probe holder"}.get(body, body)
-    solid = {"run": "the run pipe", "branch": "the branch pipe", "cap": "the weld cap"}.get(
-        str(at[body]["solid"]), f"the {at[body]['solid']}")
+    solid = solid_phrase(str(at[body]["solid"]))
     return i, f"{name} {1e3 * float(clear[body]):.1f} mm off {solid}"  # type: ignore[arg-type]
 
 
