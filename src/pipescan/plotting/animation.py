@@ -26,10 +26,10 @@ from pipescan.plotting.bodies3d import draw_bodies, draw_clamp_ring, light_from_
 from pipescan.plotting.canvas import new_figure
 from pipescan.plotting.kinds import KIND_COLOURS
 from pipescan.plotting.scene3d import (
-    clamp_ring,
     draw_centreline,
     draw_path,
     draw_pipes,
+    joint2_circle,
     label_3d,
     path_samples,
     pipe_meshes,
@@ -172,7 +172,7 @@ def _still_scene(
     draw_centreline(ax, plan.weld, clip=True)
     samples = path_samples(traj, step)
     draw_path(ax, traj, lw=0.8, alpha=0.4, clip=True, samples=samples)
-    ax.plot(*clamp_ring(plan.manipulator.design).T, color="#303030", lw=0.8, ls="--",
+    ax.plot(*joint2_circle(plan.manipulator.design).T, color="#303030", lw=0.8, ls="--",
             axlim_clip=True)  # fmt: skip
     if plan.arm is not None:
         draw_clamp_ring(ax, plan.arm, _light(plan), clip=True)

@@ -27,11 +27,11 @@ from pipescan.plotting.kinds import SCAN_KINDS, scan_mask
 from pipescan.plotting.scene3d import (
     PIPE_COLOURS,
     PathExtent,
-    clamp_ring,
     draw_centreline,
     draw_manipulator,
     draw_path,
     draw_pipes,
+    joint2_circle,
     label_3d,
     path_extent,
     path_samples,
@@ -186,7 +186,7 @@ def _frame_scene(
         [np.stack([m[1].ravel(), m[2].ravel(), m[3].ravel()], -1) for m in meshes]
     )
     corners = np.stack([extent.lo, extent.hi])
-    ring = clamp_ring(plan.manipulator.design)
+    ring = joint2_circle(plan.manipulator.design)
     set_equal_3d(ax, np.concatenate([mesh_pts, corners, ring, np.asarray(extra).reshape(-1, 3)]))
     ax.view_init(elev=_ELEV, azim=view_azimuth(extent.scan_lo, extent.scan_hi))
 
@@ -257,7 +257,7 @@ def _overview(
     draw_pipes(ax, plan.weld, meshes=meshes)
     draw_centreline(ax, plan.weld)
     draw_path(ax, traj, lw=1.0, samples=samples)
-    ring = clamp_ring(design)
+    ring = joint2_circle(design)
     label = f"joint-2 circle (a1 = {design.a1:.2f} m)"
     ax.plot(*ring.T, color="#303030", lw=1.0, ls="--", label=label)
     azim = view_azimuth(extent.scan_lo, extent.scan_hi)

@@ -2,7 +2,7 @@
 
 Pipes, weld centreline, transducer path by segment kind, the manipulator (from
 :func:`pipescan.kinematics.chain.link_points`, the chain the URDF export uses, whose end is the
-forward model's transducer point), the circle joint 2 runs on (:func:`clamp_ring`, radius
+forward model's transducer point), the circle joint 2 runs on (:func:`joint2_circle`, radius
 ``a1``; the clamp ring's band itself is drawn by :mod:`pipescan.plotting.bodies3d`),
 equal-aspect limits and the camera azimuth.
 """
@@ -34,7 +34,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = [
     "PIPE_COLOURS",
     "PathExtent",
-    "clamp_ring",
+    "joint2_circle",
     "draw_centreline",
     "draw_manipulator",
     "draw_path",
@@ -241,7 +241,7 @@ def draw_manipulator(
     return [arm, joints, tip]
 
 
-def clamp_ring(design: Design, n: int = 120) -> NDArray[np.float64]:
+def joint2_circle(design: Design, n: int = 120) -> NDArray[np.float64]:
     """Points (n, 3) of the circle joint 2 runs on (radius ``a1`` about the pipe axis, Z = 0)."""
     a = np.linspace(0.0, 2 * math.pi, n)
     return np.stack([design.a1 * np.cos(a), design.a1 * np.sin(a), np.zeros(n)], axis=-1)

@@ -4,7 +4,7 @@ Everything is a plotly trace as a plain dict (the page's script draws them): pip
 semi-transparent triangle meshes (a ``mesh3d`` redraws far faster than a ``surface`` when the
 arm moves), the weld centreline, the path through the samples that draw it at
 1 mm (:func:`~pipescan.plotting.scene3d.path_samples`), each side's probe tracks as a ribbon
-one footprint wide, the clamp ring, and the manipulator (from
+one footprint wide, the circle joint 2 runs on, and the manipulator (from
 :func:`~pipescan.kinematics.chain.link_points`) at the poses the time slider steps through.
 """
 
@@ -22,7 +22,7 @@ from pipescan.plotting.kinds import KIND_COLOURS, segment_runs
 from pipescan.plotting.page.data import coords, values
 from pipescan.plotting.scene3d import (
     PIPE_COLOURS,
-    clamp_ring,
+    joint2_circle,
     path_extent,
     path_samples,
     pipe_meshes,
@@ -245,9 +245,10 @@ def scene_figure(plan: Plan, poses: dict[str, object]) -> dict[str, object]:
     The arm's trace is named :data:`ARM_TRACE`; the view is the box around the path, with
     one scale on all three axes.
     """
-    ring = clamp_ring(plan.manipulator.design)
+    ring = joint2_circle(plan.manipulator.design)
+    name = f"joint-2 circle (a1 = {plan.manipulator.design.a1:g} m)"
     data = [*_pipes(plan), _centreline(plan), *_path(plan.trajectory), *_tracks(plan),
-            {"type": "scatter3d", "mode": "lines", "name": "clamp ring",
+            {"type": "scatter3d", "mode": "lines", "name": name,
              "x": coords(ring[:, 0]), "y": coords(ring[:, 1]), "z": coords(ring[:, 2]),
              "line": {"color": "#606060", "width": 4}}, *_arm(poses)]  # fmt: skip
     ext = path_extent(plan.trajectory)
