@@ -23,13 +23,14 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import cast
 
 import numpy as np
 from numpy.typing import NDArray
 
 from pipescan.planning.arm_clearance import BODY_NAMES, ArmClearance, solid_phrase
 from pipescan.planning.checks.report import Violation
-from pipescan.planning.checks.worst import Check, WorstPerSegment, worst_per_segment
+from pipescan.planning.checks.worst import Check, WorstPerSegment
 from pipescan.planning.samples import MotionKind, SampleBlock
 
 __all__ = [
@@ -196,10 +197,6 @@ class ClearanceCheck(Check):
         self.min_clearance_m: dict[str, float | None] = dict.fromkeys(BODY_NAMES)
         self._worst = [WorstPerSegment("clearance", self.limit, f"clearance of {b} [m]")
                        for b in BODY_NAMES]  # fmt: skip
-        # per body: segment -> (excess, q, on surface, side) of its worst sample
-        self._where: list[dict[int, tuple[float, FloatArray, bool, int]]] = [
-            {} for _ in BODY_NAMES
-        ]
         self._carry: Anchor | None = None
         # per body: (t, segment, q, on surface, side) of its smallest clearance
         self._nearest: list[tuple[float, int, FloatArray, bool, int] | None] = [None] * 4
@@ -223,11 +220,10 @@ class ClearanceCheck(Check):
                     self._nearest[i] = (float(block.t[k]), int(block.segment[k]), q[k].copy(),
                                         bool(on_surface[k]), int(side[k]))  # fmt: skip
             excess = self.limit - d[:, i] - CLEARANCE_TOL
-            self._worst[i].update(block, excess, d[:, i])
-            for k in worst_per_segment(excess, block.segment):
-                seg, e = int(block.segment[k]), float(excess[k])
-                if seg not in self._where[i] or e > self._where[i][seg][0]:
-                    self._where[i][seg] = (e, q[k].copy(), bool(on_surface[k]), int(side[k]))
+            # each segment's worst sample keeps its pose, to name the solid it comes near
+            self._worst[i].update(block, excess, d[:, i],
+                                  keep=lambda k: (q[k].copy(), bool(on_surface[k]),
+                                                  int(side[k])))  # fmt: skip
 
     def nearest_places(self) -> dict[str, dict[str, float | int | str]] | None:
         """Where each body comes nearest to the part: ``{body: {"t_s", "segment", "solid"}}``
@@ -246,7 +242,9 @@ class ClearanceCheck(Check):
         out = []
         for i, body in enumerate(BODY_NAMES):
             for v in self._worst[i].violations():
-                _, q, surf, side = self._where[i][v.segment]  # type: ignore[index]
+                assert v.segment is not None  # one violation per segment
+                pose = cast("tuple[FloatArray, bool, int]", self._worst[i].kept(v.segment))
+                q, surf, side = pose
                 solid = self.arm.nearest_solids(q, on_surface=[surf], side=[side])[0][i]
                 what = f"clearance of {body} from {solid_phrase(solid)} [m]"
                 out.append(replace(v, body=body, solid=solid,

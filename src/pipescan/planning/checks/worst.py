@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import abc
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -53,16 +53,29 @@ class WorstPerSegment:
     def __init__(self, check: str, limit: float, what: str, joint: str | None = None) -> None:
         self.check, self.limit, self.what, self.joint = check, float(limit), what, joint
         self._worst: dict[int, tuple[float, float, float, int]] = {}  # seg: excess, value, t, kind
+        self._kept: dict[int, object] = {}  # seg: what ``keep`` gave for its worst sample
 
     def update(
-        self, block: SampleBlock, excess: NDArray[np.float64], values: NDArray[np.float64]
+        self,
+        block: SampleBlock,
+        excess: NDArray[np.float64],
+        values: NDArray[np.float64],
+        keep: Callable[[int], object] | None = None,
     ) -> None:
-        """Take a block's ``excess`` over the limit and the ``values`` measured, shape (n,)."""
+        """Take a block's ``excess`` over the limit and the ``values`` measured, shape (n,);
+        ``keep(k)``, if given, is called for each new worst sample ``k`` and its result kept
+        for :meth:`kept`."""
         for k in worst_per_segment(excess, block.segment):
             seg, e = int(block.segment[k]), float(excess[k])
             old = self._worst.get(seg)
             if old is None or e > old[0]:  # a later block wins only when strictly worse
                 self._worst[seg] = (e, float(values[k]), float(block.t[k]), int(block.kind[k]))
+                if keep is not None:
+                    self._kept[seg] = keep(k)
+
+    def kept(self, segment: int) -> object:
+        """What ``keep`` gave for the worst sample of ``segment``."""
+        return self._kept[segment]
 
     def violations(self) -> list[Violation]:
         """One violation per segment that broke the limit, in segment order."""
