@@ -30,7 +30,7 @@ from pipescan.planning.bodies_spec import BodiesSpec
 from pipescan.planning.coverage.part import PartSpec, ProbeSpec
 from pipescan.planning.samples import SIDE_CODES
 
-__all__ = ["BODY_NAMES", "ArmClearance", "solid_phrase"]
+__all__ = ["BODY_NAMES", "ArmClearance", "body_phrase", "solid_phrase"]
 
 FloatArray = NDArray[np.float64]
 
@@ -42,6 +42,11 @@ CHUNK = 8192
 
 #: Distances beyond ``min_clearance`` plus this [m] need not be exact (lower bounds suffice).
 NEAR_BAND = 0.05
+
+
+def body_phrase(name: str) -> str:
+    """A body's name as a message says it (``"holder"`` -> ``"the probe holder"``)."""
+    return "the probe holder" if name == "holder" else name
 
 
 def solid_phrase(name: str) -> str:

@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 
 from pipescan.kinematics.bodies import link_segments
 from pipescan.kinematics.chain import link_points
-from pipescan.planning.arm_clearance import solid_phrase
+from pipescan.planning.arm_clearance import body_phrase, solid_phrase
 from pipescan.plotting.bodies3d import (
     HOLDER_ALPHA,
     HOLDER_RGB,
@@ -139,7 +139,7 @@ def tightest_pose(plan: Plan) -> tuple[int, str] | None:
     body = min(moving, key=lambda b: float(clear[b]))  # type: ignore[arg-type]
     t = np.asarray(plan.trajectory.t)
     i = int(np.argmin(np.abs(t - float(at[body]["t_s"]))))
-    name = {"holder": "the probe holder"}.get(body, body)
+    name = body_phrase(body)
     solid = solid_phrase(str(at[body]["solid"]))
     return i, f"{name} {1e3 * float(clear[body]):.1f} mm off {solid}"  # type: ignore[arg-type]
 

@@ -46,7 +46,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pipescan.kinematics.manipulator import JOINT_NAMES, JointLimits
-from pipescan.planning.arm_clearance import solid_phrase
+from pipescan.planning.arm_clearance import body_phrase, solid_phrase
 from pipescan.planning.checks.report import Cause, Violation
 from pipescan.planning.motion_spec import MotionSpec
 from pipescan.planning.samples import MotionKind
@@ -325,7 +325,7 @@ def _tilt(v: Violation, ctx: CauseContext) -> str:
 
 def _clearance(v: Violation, ctx: CauseContext) -> str:
     body = v.body or "the arm"
-    what = {"holder": "the probe holder"}.get(body, body)
+    what = body_phrase(body)
     near = solid_phrase(v.solid) if v.solid else "the part"
     where = (f"{1e3 * -v.value:.1f} mm inside {near}" if v.value < 0.0 else
              f"within {1e3 * v.value:.1f} mm of {near}")  # fmt: skip
