@@ -94,21 +94,21 @@ class Cylinder(Solid):
         step: float = DEFAULT_STEP,
         far: float | FloatArray = math.inf,
     ) -> FloatArray:
-        c = (np.asarray(centre, dtype=float) - self.origin) @ self.across  # (n, 2)
+        cen = np.asarray(centre, dtype=float)
+        c = (cen - self.origin) @ self.across  # (n, 2)
         h = np.asarray(half, dtype=float).reshape(3)
         bound = np.hypot(c[:, 0], c[:, 1]) - self.radius - float(np.linalg.norm(h))
         rows = np.flatnonzero(bound < far)  # the rest: its bounding sphere's distance
         if rows.size == 0:
             return bound
+        ax = np.asarray(axes, dtype=float)[rows]
         # the box projected across the axis: its vertices' coordinates there, (m, 8, 2)
-        scaled = (np.asarray(axes, dtype=float)[rows] @ self.across) * h[:, None]
-        xy = c[rows, None, :] + np.matmul(_SIGNS, scaled)
+        xy = c[rows, None, :] + np.matmul(_SIGNS, (ax @ self.across) * h[:, None])
         i, j = _EDGES[:, 0], _EDGES[:, 1]  # the twelve edges, projected across the axis
         x, y = xy[..., 0], xy[..., 1]
         best = point_segment_2d(x[:, i], y[:, i], x[:, j], y[:, j]).min(axis=-1)
         # where the axis runs through the box its projection holds the axis: nearest at 0
-        best = np.where(_line_meets_box(self.origin, self.axis, np.asarray(centre, float)[rows],
-                                        np.asarray(axes, float)[rows], h), 0.0, best)  # fmt: skip
+        best = np.where(_line_meets_box(self.origin, self.axis, cen[rows], ax, h), 0.0, best)
         out = bound.copy()
         out[rows] = best - self.radius
         return out
